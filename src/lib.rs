@@ -1,0 +1,14 @@
+//! rotacc: rotational accuracy of axisymmetric robot end-effectors.
+//!
+//! Implements the error pair of Briot & Bonev (tilt `alpha` of the axis of symmetry and
+//! torsion `beta` about it) and applies it to the Agile Eye spherical parallel robot.
+//! The math modules ([`rotation_error`], [`tilt_torsion`], [`agile_eye`]) do no I/O and
+//! know nothing of Rerun, so that they can be tested and benchmarked alone.
+
+pub mod agile_eye;
+pub mod error;
+pub mod rotation;
+pub mod rotation_error;
+pub mod tilt_torsion;
+
+pub use error::KinematicsError;

@@ -1,0 +1,37 @@
+//! Checking that a matrix is a rotation, and small rotation helpers.
+
+use crate::error::{KinematicsError, ROTATION_TOLERANCE};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+/// Accepts `m` as a rotation if `max |(M^T M - I)_ij| <= 1e-9` and `|det M - 1| <= 1e-9`
+/// ([`ROTATION_TOLERANCE`]); the result is `m` made exactly orthonormal (nearest rotation).
+///
+/// ```
+/// use rotacc::rotation::try_rotation;
+/// use nalgebra::Matrix3;
+/// assert!(try_rotation(&Matrix3::identity()).is_ok());
+/// assert!(try_rotation(&Matrix3::from_diagonal_element(2.0)).is_err());
+/// let reflection = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, -1.0));
+/// assert!(try_rotation(&reflection).is_err());
+/// ```
+pub fn try_rotation(m: &Matrix3<f64>) -> Result<Rotation3<f64>, KinematicsError> {
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(KinematicsError::NonFinite("rotation matrix"));
+    }
+    let orthogonality = (m.transpose() * m - Matrix3::identity()).abs().max();
+    let det = m.determinant();
+    if orthogonality > ROTATION_TOLERANCE || (det - 1.0).abs() > ROTATION_TOLERANCE {
+        return Err(KinematicsError::NotARotation { orthogonality, det });
+    }
+    Ok(Rotation3::from_matrix_eps(m, 1e-15, 20, Rotation3::identity()))
+}
+
+/// `Rot(axis, angle)` for a unit axis.
+pub fn about(axis: &Unit<Vector3<f64>>, angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(axis, angle)
+}
+
+/// `Rz(angle)`.
+pub fn rot_z(angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::z_axis(), angle)
+}
