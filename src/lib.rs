@@ -6,9 +6,14 @@
 //! know nothing of Rerun, so that they can be tested and benchmarked alone.
 
 pub mod agile_eye;
+pub mod cli;
 pub mod error;
+pub mod pose;
+pub mod record;
 pub mod rotation;
 pub mod rotation_error;
+pub mod run;
+pub mod sweep;
 pub mod tilt_torsion;
 
 pub use error::KinematicsError;

@@ -34,16 +34,18 @@ pub struct AssemblyMode {
 }
 
 /// The non-trivial root direction `c` (unnormalised) for intermediate axes `w`.
+///
+/// With `w1 = (0, -s1, c1)`, `w2 = (c2, 0, -s2)`, `w3 = (-s3, c3, 0)`: `m = (c3, s3, 0)`,
+/// `B1 B2 - K = c1 s2 - s1 c2 s3 c3` and `A1 B2 + A2 B1 = c1 c2 c3 + s1 s2 s3`, written with
+/// the components of `w` so that the zeros cost nothing.
 #[inline(always)]
 fn nontrivial_root(w: &[Vector3<f64>; 3]) -> Vector3<f64> {
-    // m = w3 x e3 = (w3y, -w3x, 0): unit, since w3 is normal to e3.
-    let m = Vector3::new(w[2].y, -w[2].x, 0.0);
-    let (a1, a2) = (w[0].z, w[1].z);
-    let (b1, b2) = (w[0].dot(&m), w[1].dot(&m));
-    let k = w[0].dot(&w[1]);
-    let e = b1 * b2 - k;
-    let f = a1 * b2 + a2 * b1;
-    Vector3::new(-f * m.x, -f * m.y, e)
+    let (s1, c1) = (-w[0].y, w[0].z);
+    let (c2, s2) = (w[1].x, -w[1].z);
+    let (s3, c3) = (-w[2].x, w[2].y);
+    let e = c1 * s2 - s1 * c2 * s3 * c3;
+    let f = c1 * c2 * c3 + s1 * s2 * s3;
+    Vector3::new(-f * c3, -f * s3, e)
 }
 
 /// Given `v3`, the axes `v1` and `v2 = v3 x v1` that close legs 1 and 2 (one of the two

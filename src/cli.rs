@@ -1,0 +1,220 @@
+//! The command line: argument types, their validation, and the two commands.
+//!
+//! Every validation error is a clap error, so bad input always gives one line on stderr
+//! and exit status 2 before anything is computed or written.
+
+use crate::agile_eye::WorkingMode;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Rotational accuracy of the Agile Eye: maps of the maximal tilt (alpha) and torsion
+/// (beta) errors of its camera axis, after Briot & Bonev, written as a Rerun recording.
+///
+/// With no command, runs `sweep` (the paper's Fig. 3) and writes agile_eye.rrd.
+#[derive(Debug, Parser)]
+#[command(name = "rotacc", version, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Sweep torsion slices: maximal alpha and beta over the joint-error box at every pixel.
+    Sweep(SweepArgs),
+    /// Look at one pose: rotation, IK in all working modes, DK assembly modes, singularity.
+    Pose(PoseArgs),
+}
+
+/// How to maximise over the joint-error box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// The paper's: --samples values per joint, both ends included (N^3 solves per pixel).
+    Grid,
+    /// The 8 corners of the box only.
+    Corners,
+}
+
+#[derive(Clone, Debug, Args)]
+pub struct SweepArgs {
+    /// Torsion slices, whole degrees: START:STEP:STOP (inclusive) or a list A,B,C.
+    #[arg(long, default_value = "0:30:120", value_parser = parse_sigmas, allow_hyphen_values = true)]
+    pub sigma: Sigmas,
+    /// Radius of the (phi, theta) disc: largest tilt swept, degrees, in (0, 180).
+    #[arg(long, default_value_t = 90.0, value_parser = parse_theta_max)]
+    pub theta_max: f64,
+    /// Map size P (P x P pixels), odd, 3 to 2001.
+    #[arg(long, default_value_t = 181, value_parser = parse_pixels)]
+    pub pixels: usize,
+    /// Joint-error half-width eps, degrees: each actuated joint errs within +-eps.
+    #[arg(long, default_value_t = 0.01, value_parser = parse_eps)]
+    pub eps: f64,
+    /// Grid samples per joint N (both ends included), 2 to 501.
+    #[arg(long, default_value_t = 11, value_parser = parse_samples)]
+    pub samples: usize,
+    /// Maximisation method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Grid)]
+    pub method: MethodArg,
+    /// Working mode of the whole map: three signs, leg 1 first (home is +++).
+    #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
+    pub mode: WorkingMode,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
+    /// Also write the per-slice statistics as one JSON object to FILE.
+    #[arg(long, value_name = "FILE.json")]
+    pub summary: Option<PathBuf>,
+    /// The recording to write.
+    #[arg(short, long, default_value = "agile_eye.rrd", value_name = "FILE.rrd")]
+    pub output: PathBuf,
+    /// Do not write the recording file (use with --spawn, --connect or --stdout).
+    #[arg(long)]
+    pub no_file: bool,
+    /// Also stream to a new Rerun viewer started from PATH.
+    #[arg(long)]
+    pub spawn: bool,
+    /// Also stream to a running Rerun viewer (default rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
+    pub connect: Option<String>,
+    /// Stream the recording to stdout (pipe into `rerun -`); the text report goes to stderr.
+    #[arg(long)]
+    pub stdout: bool,
+    /// Recording id (default: derived from the parameters, so equal runs give equal recordings).
+    #[arg(long)]
+    pub recording_id: Option<String>,
+    /// Upper end of the shared colour scale of the alpha and beta maps, degrees (default 6 eps).
+    #[arg(long, value_name = "DEG", value_parser = parse_positive)]
+    pub color_max: Option<f64>,
+    /// No progress bar and no report.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Clone, Debug, Args)]
+pub struct PoseArgs {
+    /// T&T angles PHI,THETA,SIGMA of the platform, degrees (THETA in [0, 180]).
+    #[arg(long, value_name = "PHI,THETA,SIGMA", value_parser = parse_tt, allow_hyphen_values = true)]
+    pub tt: [f64; 3],
+    /// Working mode whose joints feed the direct kinematics.
+    #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
+    pub mode: WorkingMode,
+    /// One JSON object on stdout instead of the text report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Torsion slices, whole degrees, in the order given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sigmas(pub Vec<i64>);
+
+/// At most this many slices in one run.
+pub const MAX_SLICES: usize = 721;
+
+fn parse_number(s: &str, what: &str) -> Result<f64, String> {
+    let x: f64 = s.trim().parse().map_err(|_| format!("{what} {s:?} is not a number"))?;
+    if x.is_finite() { Ok(x) } else { Err(format!("{what} must be finite, got {s}")) }
+}
+
+fn whole_degrees(x: f64) -> Result<i64, String> {
+    if x.fract() != 0.0 || x.abs() > 1e6 {
+        return Err(format!(
+            "torsion {x} is not a whole number of degrees (the recording's timeline sigma_deg counts whole degrees)"
+        ));
+    }
+    Ok(x as i64)
+}
+
+/// `START:STEP:STOP` (inclusive, STEP > 0 and START <= STOP, or STEP < 0 and START >= STOP)
+/// or `A,B,C`.
+pub fn parse_sigmas(s: &str) -> Result<Sigmas, String> {
+    let s = s.trim();
+    if s.is_empty() {
+        return Err("empty torsion list".into());
+    }
+    let values: Vec<i64> = if s.contains(':') {
+        let parts: Vec<&str> = s.split(':').collect();
+        let [a, b, c] = parts[..] else {
+            return Err(format!("torsion range {s:?} is not START:STEP:STOP"));
+        };
+        let (start, step, stop) = (
+            whole_degrees(parse_number(a, "torsion")?)?,
+            whole_degrees(parse_number(b, "torsion step")?)?,
+            whole_degrees(parse_number(c, "torsion")?)?,
+        );
+        if step == 0 || (stop - start).signum() * step.signum() < 0 {
+            return Err(format!("torsion range {s:?} never reaches {stop} from {start} in steps of {step}"));
+        }
+        let n = (stop - start) / step + 1;
+        if n as usize > MAX_SLICES {
+            return Err(format!("torsion range {s:?} has {n} slices, more than {MAX_SLICES}"));
+        }
+        (0..n).map(|k| start + k * step).collect()
+    } else {
+        s.split(',').map(|p| parse_number(p, "torsion").and_then(whole_degrees)).collect::<Result<_, _>>()?
+    };
+    if values.len() > MAX_SLICES {
+        return Err(format!("{} torsion slices, more than {MAX_SLICES}", values.len()));
+    }
+    let mut seen = values.clone();
+    seen.sort_unstable();
+    seen.dedup();
+    if seen.len() != values.len() {
+        return Err(format!("torsion list {s:?} repeats a slice"));
+    }
+    Ok(Sigmas(values))
+}
+
+fn parse_theta_max(s: &str) -> Result<f64, String> {
+    let x = parse_number(s, "theta-max")?;
+    if x > 0.0 && x < 180.0 { Ok(x) } else { Err(format!("theta-max must be in (0, 180) degrees, got {x}")) }
+}
+
+/// The largest map side accepted.
+pub const MAX_PIXELS: usize = 2001;
+
+fn parse_pixels(s: &str) -> Result<usize, String> {
+    let p: usize = s.trim().parse().map_err(|_| format!("pixels {s:?} is not a whole number"))?;
+    if !(3..=MAX_PIXELS).contains(&p) || p % 2 == 0 {
+        return Err(format!("pixels must be odd and in [3, {MAX_PIXELS}], got {p}"));
+    }
+    Ok(p)
+}
+
+fn parse_eps(s: &str) -> Result<f64, String> {
+    let x = parse_number(s, "eps")?;
+    if x > 0.0 && x <= 10.0 { Ok(x) } else { Err(format!("eps must be in (0, 10] degrees, got {x}")) }
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let x = parse_number(s, "value")?;
+    if x > 0.0 { Ok(x) } else { Err(format!("must be positive, got {x}")) }
+}
+
+/// The largest grid accepted per joint.
+pub const MAX_SAMPLES: usize = 501;
+
+fn parse_samples(s: &str) -> Result<usize, String> {
+    let n: usize = s.trim().parse().map_err(|_| format!("samples {s:?} is not a whole number"))?;
+    if !(2..=MAX_SAMPLES).contains(&n) {
+        return Err(format!("samples must be in [2, {MAX_SAMPLES}], got {n}"));
+    }
+    Ok(n)
+}
+
+fn parse_mode(s: &str) -> Result<WorkingMode, String> {
+    s.parse().map_err(|e: crate::KinematicsError| e.to_string())
+}
+
+fn parse_tt(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let [a, b, c] = parts[..] else {
+        return Err(format!("expected three numbers PHI,THETA,SIGMA in degrees, got {s:?}"));
+    };
+    let tt = [parse_number(a, "phi")?, parse_number(b, "theta")?, parse_number(c, "sigma")?];
+    if !(0.0..=180.0).contains(&tt[1]) {
+        return Err(format!("theta must be in [0, 180] degrees, got {}", tt[1]));
+    }
+    Ok(tt)
+}

@@ -1,0 +1,143 @@
+//! `rotacc pose`: everything about one platform orientation, as a serialisable report.
+
+use crate::agile_eye::{
+    Jacobian, WorkingMode, direct_kinematics, inverse_kinematics, leg_sines, orientation_from_tt,
+    tt_from_orientation,
+};
+use crate::tilt_torsion::{TiltTorsion, wrap_pi};
+use nalgebra::Rotation3;
+use serde::Serialize;
+use std::fmt::Write;
+
+/// Joints of one working mode; `None` where the pose is singular for that mode.
+#[derive(Debug, Serialize)]
+pub struct ModeJoints {
+    pub mode: String,
+    pub joints_deg: Option<[f64; 3]>,
+}
+
+/// One direct-kinematics solution.
+#[derive(Debug, Serialize)]
+pub struct AssemblySolution {
+    /// Its working mode, or `null` if a leg is exactly singular.
+    pub mode: Option<String>,
+    pub rotation: [[f64; 3]; 3],
+    pub tt_deg: [f64; 3],
+}
+
+/// Distance to singularity at the pose, for the requested working mode.
+#[derive(Debug, Serialize)]
+pub struct Singularity {
+    pub det_a: Option<f64>,
+    pub det_b: Option<f64>,
+    pub min_leg_sine: f64,
+    pub inverse_condition: Option<f64>,
+}
+
+/// The report of `rotacc pose`.
+#[derive(Debug, Serialize)]
+pub struct PoseReport {
+    pub tt_deg: [f64; 3],
+    pub mode: String,
+    pub rotation: [[f64; 3]; 3],
+    pub working_modes: Vec<ModeJoints>,
+    /// The four non-trivial solutions for the joints of `mode`; empty if those are undefined.
+    pub assembly_modes: Vec<AssemblySolution>,
+    pub singularity: Singularity,
+}
+
+fn rows(r: &Rotation3<f64>) -> [[f64; 3]; 3] {
+    let m = r.matrix();
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
+/// Angles in `(-180, 180]` degrees.
+fn degrees(q: [f64; 3]) -> [f64; 3] {
+    q.map(|x| {
+        let d = wrap_pi(x).to_degrees();
+        if d <= -180.0 { d + 360.0 } else { d }
+    })
+}
+
+impl PoseReport {
+    /// For T&T angles in degrees and a working mode.
+    pub fn new(tt_deg: [f64; 3], mode: WorkingMode) -> Self {
+        let r = orientation_from_tt(TiltTorsion::from_degrees(tt_deg[0], tt_deg[1], tt_deg[2]));
+        let working_modes = WorkingMode::all()
+            .into_iter()
+            .map(|m| ModeJoints { mode: m.to_string(), joints_deg: inverse_kinematics(&r, m).ok().map(degrees) })
+            .collect();
+        let q = inverse_kinematics(&r, mode).ok();
+        let assembly_modes = q
+            .and_then(|q| direct_kinematics(&q).ok())
+            .map(|sols| {
+                sols.iter()
+                    .map(|s| AssemblySolution {
+                        mode: s.mode.map(|m| m.to_string()),
+                        rotation: rows(&s.rotation),
+                        tt_deg: tt_from_orientation(&s.rotation).to_degrees(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let sines = leg_sines(&r);
+        let jac = q.map(|q| Jacobian::new(&q, &r));
+        let singularity = Singularity {
+            det_a: jac.map(|j| j.det_a()),
+            det_b: jac.map(|j| j.det_b()),
+            min_leg_sine: sines[0].min(sines[1]).min(sines[2]),
+            inverse_condition: jac.map(|j| j.inverse_condition()),
+        };
+        PoseReport {
+            tt_deg,
+            mode: mode.to_string(),
+            rotation: rows(&r),
+            working_modes,
+            assembly_modes,
+            singularity,
+        }
+    }
+
+    /// The human-readable report.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let [p, t, g] = self.tt_deg;
+        let _ = writeln!(s, "T&T angles (phi, theta, sigma): ({p}, {t}, {g}) deg");
+        let _ = writeln!(s, "rotation R (platform to base):");
+        for row in &self.rotation {
+            let _ = writeln!(s, "  [{:>10.6} {:>10.6} {:>10.6}]", row[0], row[1], row[2]);
+        }
+        let _ = writeln!(s, "inverse kinematics (q1, q2, q3 in deg):");
+        for m in &self.working_modes {
+            match m.joints_deg {
+                Some(q) => {
+                    let _ = writeln!(s, "  {}  {:>11.6} {:>11.6} {:>11.6}", m.mode, q[0], q[1], q[2]);
+                }
+                None => {
+                    let _ = writeln!(s, "  {}  singular (a leg's joint is undefined)", m.mode);
+                }
+            }
+        }
+        let _ = writeln!(s, "direct kinematics of the {} joints (4 assembly modes):", self.mode);
+        if self.assembly_modes.is_empty() {
+            let _ = writeln!(s, "  none: the pose is singular");
+        }
+        for a in &self.assembly_modes {
+            let [p, t, g] = a.tt_deg;
+            let label = a.mode.as_deref().unwrap_or("???");
+            let mark = if a.mode.as_deref() == Some(self.mode.as_str()) { "  <- this pose" } else { "" };
+            let _ = writeln!(s, "  {label}  T&T ({p:.6}, {t:.6}, {g:.6}) deg{mark}");
+        }
+        let sg = &self.singularity;
+        let fmt = |x: Option<f64>| x.map_or("undefined".to_owned(), |x| format!("{x:.6e}"));
+        let _ = writeln!(
+            s,
+            "singularity: det A = {}, det B = {}, min |u_i x v_i| = {:.6e}, 1/cond(J) = {}",
+            fmt(sg.det_a),
+            fmt(sg.det_b),
+            sg.min_leg_sine,
+            fmt(sg.inverse_condition)
+        );
+        s
+    }
+}

@@ -1,0 +1,419 @@
+//! Logging a sweep into a Rerun recording. The entity paths are an interface (documented in
+//! the README); each thing logged has one function here. Computation stays in
+//! [`crate::sweep`] and [`geometry`]; this module only turns results into archetypes.
+//!
+//! | path | archetype | when |
+//! |---|---|---|
+//! | `maps/alpha_max_deg`, `maps/beta_max_deg` | `DepthImage` f32, degrees, NaN outside/singular | per slice |
+//! | `maps/alpha_amplification`, `maps/beta_amplification` | `DepthImage` f32, alpha_max/eps | per slice |
+//! | `maps/argmax/alpha`, `maps/argmax/beta` | `SegmentationImage` u8 (1 corner, 2 edge, 3 face, 4 inside) | per slice |
+//! | `polar/rings`, `polar/spokes`, `polar/labels` | `LineStrips2D`, `Points2D` | static |
+//! | `legend/gradient`, `legend/labels` | `Boxes2D`, `Points2D` | static |
+//! | `singularities/slice/points` | `LineStrips2D` crosses | per slice |
+//! | `singularities/slice/curves` | `LineStrips2D` dashed | per slice |
+//! | `singularities/tt_space/curves`, `singularities/tt_space/slice` | `LineStrips3D` | static / per slice |
+//! | `robot/nominal/*`, `robot/actual/*` | `LineStrips3D`, `Arrows3D` | per slice (worst-alpha pixel) |
+//! | `home/robot/*` | `LineStrips3D`, `Arrows3D` | static |
+//! | `stats/alpha_max_deg/{max,mean}`, `stats/beta_max_deg/{max,mean}`, `stats/singular_pixels` | `Scalars` | per slice |
+//! | `notes/about`, `notes/slice` | `TextDocument` markdown | static / per slice |
+//!
+//! Timeline: `sigma_deg` (sequence, whole degrees).
+
+pub mod colormap;
+pub mod geometry;
+
+use crate::agile_eye::{WorkingMode, orientation_from_tt};
+use crate::sweep::{Pixel, Raster, Slice, SliceStats};
+use geometry::RobotDrawing;
+use rerun::RecordingStream;
+use rerun::blueprint::{
+    Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel,
+    TimeSeriesView, Vertical,
+};
+
+/// The application id of every recording.
+pub const APP_ID: &str = "rotacc";
+/// The one timeline.
+pub const TIMELINE: &str = "sigma_deg";
+
+/// Class ids of the argmax maps.
+pub const CLASS_CORNER: u8 = 1;
+
+/// What every recording of one run shares: the raster and the colour scale.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    pub raster: Raster,
+    /// Upper end of the shared alpha/beta colour range, degrees.
+    pub color_max_deg: f64,
+    /// Upper end of the shared amplification colour range.
+    pub amplification_max: f64,
+}
+
+/// The colours of the drawing.
+mod colors {
+    pub const FRAME: [u8; 4] = [255, 255, 255, 110];
+    pub const SINGULAR: [u8; 3] = [255, 60, 60];
+    pub const NOMINAL: [u8; 3] = [90, 160, 255];
+    pub const ACTUAL: [u8; 3] = [255, 150, 40];
+    pub const BASE: [u8; 3] = [170, 170, 170];
+}
+
+fn depth_image(values: &[f32], p: usize, range_max: f64) -> rerun::DepthImage {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    rerun::DepthImage::new(bytes, rerun::ImageFormat::depth([p as u32, p as u32], rerun::ChannelDatatype::F32))
+        .with_colormap(rerun::components::Colormap::Viridis)
+        .with_depth_range([0.0, range_max])
+        .with_meter(1.0)
+}
+
+/// The static part: polar frame, legend, singularity curves in T&T space, home pose, notes.
+pub fn log_static_scene(rec: &RecordingStream, layout: &Layout, notes_md: &str) -> rerun::RecordingStreamResult<()> {
+    log_polar_frame(rec, &layout.raster)?;
+    log_legend(rec, layout)?;
+    log_argmax_classes(rec)?;
+    log_tt_space_curves(rec)?;
+    log_home_robot(rec)?;
+    rec.log_static("notes/about", &rerun::TextDocument::from_markdown(notes_md))?;
+    log_series_styles(rec)?;
+    Ok(())
+}
+
+fn log_polar_frame(rec: &RecordingStream, raster: &Raster) -> rerun::RecordingStreamResult<()> {
+    let step = 15f64.to_radians();
+    let rings = geometry::rings(raster, step);
+    let spokes = geometry::spokes(raster, 30f64.to_radians());
+    let radius = rerun::Radius::new_ui_points(0.6);
+    rec.log_static(
+        "polar/rings",
+        &rerun::LineStrips2D::new(rings.iter().map(|(_, s)| s.clone()))
+            .with_colors([colors::FRAME])
+            .with_radii([radius])
+            .with_draw_order(40.0),
+    )?;
+    rec.log_static(
+        "polar/spokes",
+        &rerun::LineStrips2D::new(spokes.iter().map(|(_, s)| s.clone()))
+            .with_colors([colors::FRAME])
+            .with_radii([radius])
+            .with_draw_order(40.0),
+    )?;
+    let mut positions = Vec::new();
+    let mut labels = Vec::new();
+    for (theta, _) in &rings {
+        positions.push(geometry::label_at(raster, 75f64.to_radians(), *theta));
+        labels.push(format!("θ={:.0}°", theta.to_degrees()));
+    }
+    for (phi, _) in &spokes {
+        positions.push(geometry::label_at(raster, *phi, raster.theta_max * 1.08));
+        labels.push(format!("φ={:.0}°", phi.to_degrees()));
+    }
+    rec.log_static(
+        "polar/labels",
+        &rerun::Points2D::new(positions)
+            .with_labels(labels)
+            .with_show_labels(true)
+            .with_radii([rerun::Radius::new_ui_points(0.5)])
+            .with_colors([colors::FRAME])
+            .with_draw_order(41.0),
+    )
+}
+
+fn log_legend(rec: &RecordingStream, layout: &Layout) -> rerun::RecordingStreamResult<()> {
+    let p = layout.raster.pixels as f32;
+    let (x0, w) = (p * 1.12, p * 0.04);
+    let (top, bottom) = (p * 0.1, p * 0.9);
+    let n = 64;
+    let h = (bottom - top) / n as f32;
+    let mins: Vec<[f32; 2]> = (0..n).map(|k| [x0, bottom - (k + 1) as f32 * h]).collect();
+    let colors: Vec<[u8; 3]> = (0..n).map(|k| colormap::viridis((k as f64 + 0.5) / n as f64)).collect();
+    rec.log_static(
+        "legend/gradient",
+        &rerun::Boxes2D::from_mins_and_sizes(mins, vec![[w, h]; n])
+            .with_colors(colors)
+            .with_draw_order(45.0),
+    )?;
+    let max = layout.color_max_deg;
+    let ticks = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [x0 + w * 1.6, bottom - (bottom - top) * *t as f32]).collect();
+    let mut labels: Vec<String> = ticks.iter().map(|t| format!("{:.3}°", max * t)).collect();
+    labels[4] = format!("≥ {:.3}° (α, β max)", max);
+    rec.log_static(
+        "legend/labels",
+        &rerun::Points2D::new(positions)
+            .with_labels(labels)
+            .with_show_labels(true)
+            .with_radii([rerun::Radius::new_ui_points(0.5)])
+            .with_colors([[255u8, 255, 255]])
+            .with_draw_order(46.0),
+    )
+}
+
+fn log_argmax_classes(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    rec.log_static(
+        "maps/argmax",
+        &rerun::AnnotationContext::new([
+            (1u16, "corner", rerun::Rgba32::from_rgb(68, 119, 170)),
+            (2, "edge", rerun::Rgba32::from_rgb(102, 204, 238)),
+            (3, "face", rerun::Rgba32::from_rgb(228, 200, 60)),
+            (4, "inside", rerun::Rgba32::from_rgb(238, 102, 119)),
+        ]),
+    )
+}
+
+fn log_tt_space_curves(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    let curves = geometry::tt_space_curves();
+    rec.log_static(
+        "singularities/tt_space/curves",
+        &rerun::LineStrips3D::new(curves.iter().map(|(_, s)| s.clone()))
+            .with_labels(curves.iter().map(|(c, _)| c.name()))
+            .with_colors(curves.iter().map(|(c, _)| {
+                if c.branch == crate::agile_eye::singularity::Branch::Plus { colors::SINGULAR } else { [255, 200, 60] }
+            }))
+            .with_radii([rerun::Radius::new_ui_points(1.5)]),
+    )
+}
+
+fn log_series_styles(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    for (path, name) in [
+        ("stats/alpha_max_deg/max", "max α_max (deg)"),
+        ("stats/alpha_max_deg/mean", "mean α_max (deg)"),
+        ("stats/beta_max_deg/max", "max β_max (deg)"),
+        ("stats/beta_max_deg/mean", "mean β_max (deg)"),
+        ("stats/singular_pixels", "singular pixels"),
+    ] {
+        rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))?;
+    }
+    Ok(())
+}
+
+fn log_robot(rec: &RecordingStream, base: &str, drawing: &RobotDrawing, color: [u8; 3], static_: bool) -> rerun::RecordingStreamResult<()> {
+    let log = |path: String, a: &dyn rerun::AsComponents| {
+        if static_ { rec.log_static(path, a) } else { rec.log(path, a) }
+    };
+    let thin = rerun::Radius::new_ui_points(2.0);
+    log(format!("{base}/proximal"), &rerun::LineStrips3D::new(drawing.proximal.clone()).with_colors([colors::BASE]).with_radii([thin]))?;
+    log(format!("{base}/distal"), &rerun::LineStrips3D::new(drawing.distal.clone()).with_colors([color]).with_radii([thin]))?;
+    log(format!("{base}/platform"), &rerun::LineStrips3D::new([drawing.platform.clone()]).with_colors([color]).with_radii([thin]))?;
+    log(
+        format!("{base}/camera"),
+        &rerun::Arrows3D::from_vectors([drawing.camera]).with_colors([color]).with_radii([rerun::Radius::new_ui_points(3.0)]),
+    )?;
+    Ok(())
+}
+
+fn log_actuators(rec: &RecordingStream, base: &str, drawing: &RobotDrawing) -> rerun::RecordingStreamResult<()> {
+    rec.log_static(
+        format!("{base}/actuators"),
+        &rerun::Arrows3D::from_vectors(drawing.actuators.iter().map(|s| s[1]))
+            .with_labels(["u1", "u2", "u3"])
+            .with_colors([colors::BASE])
+            .with_radii([rerun::Radius::new_ui_points(2.5)]),
+    )
+}
+
+fn log_home_robot(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    let home = RobotDrawing::new(&[0.0; 3], &nalgebra::Rotation3::identity());
+    log_actuators(rec, "home/robot", &home)?;
+    log_actuators(rec, "robot", &home)?;
+    log_robot(rec, "home/robot", &home, colors::NOMINAL, true)
+}
+
+/// Everything of one slice, at time `sigma_deg`.
+pub fn log_slice(rec: &RecordingStream, layout: &Layout, slice: &Slice, stats: &SliceStats, mode: WorkingMode) -> rerun::RecordingStreamResult<()> {
+    let sigma_deg = slice.sigma_deg.round() as i64;
+    rec.set_time_sequence(TIMELINE, sigma_deg);
+    log_maps(rec, layout, slice)?;
+    log_slice_singularities(rec, layout, slice)?;
+    log_worst_pose(rec, slice, stats, mode)?;
+    log_stats(rec, stats)?;
+    rec.log("notes/slice", &rerun::TextDocument::from_markdown(slice_markdown(stats)))?;
+    Ok(())
+}
+
+fn log_maps(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::RecordingStreamResult<()> {
+    let p = layout.raster.pixels;
+    rec.log("maps/alpha_max_deg", &depth_image(&slice.alpha_max_deg(), p, layout.color_max_deg))?;
+    rec.log("maps/beta_max_deg", &depth_image(&slice.beta_max_deg(), p, layout.color_max_deg))?;
+    rec.log("maps/alpha_amplification", &depth_image(&slice.alpha_amplification(), p, layout.amplification_max))?;
+    rec.log("maps/beta_amplification", &depth_image(&slice.beta_amplification(), p, layout.amplification_max))?;
+    let class = |alpha: bool| -> Vec<u8> {
+        slice
+            .pixels
+            .iter()
+            .map(|px| match px {
+                Pixel::Valid(m) => CLASS_CORNER + (if alpha { m.alpha.location } else { m.beta.location }) as u8,
+                _ => 0,
+            })
+            .collect()
+    };
+    let fmt = rerun::ImageFormat::segmentation([p as u32, p as u32], rerun::ChannelDatatype::U8);
+    rec.log("maps/argmax/alpha", &rerun::SegmentationImage::new(class(true), fmt).with_opacity(1.0))?;
+    rec.log("maps/argmax/beta", &rerun::SegmentationImage::new(class(false), fmt).with_opacity(1.0))?;
+    Ok(())
+}
+
+fn log_slice_singularities(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::RecordingStreamResult<()> {
+    let raster = &layout.raster;
+    let crosses = geometry::slice_crosses(raster, slice.sigma);
+    let size = raster.pixels as f32 / 45.0;
+    let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
+    let labels: Vec<String> = crosses.iter().flat_map(|(c, _)| [c.name(), String::new()]).collect();
+    rec.log(
+        "singularities/slice/points",
+        &rerun::LineStrips2D::new(strips)
+            .with_labels(labels)
+            .with_colors([colors::SINGULAR])
+            .with_radii([rerun::Radius::new_ui_points(1.5)])
+            .with_draw_order(60.0),
+    )?;
+    let curves = geometry::slice_curves(raster, slice.sigma, 6);
+    let dashes: Vec<geometry::Strip2> = curves.into_iter().flat_map(|(_, d)| d).collect();
+    rec.log(
+        "singularities/slice/curves",
+        &rerun::LineStrips2D::new(dashes)
+            .with_colors([colors::SINGULAR])
+            .with_radii([rerun::Radius::new_ui_points(1.5)])
+            .with_draw_order(59.0),
+    )?;
+    rec.log(
+        "singularities/tt_space/slice",
+        &rerun::LineStrips3D::new([geometry::tt_space_slice_ring(raster.theta_max, slice.sigma)])
+            .with_colors([[255u8, 255, 255]])
+            .with_radii([rerun::Radius::new_ui_points(1.0)]),
+    )?;
+    Ok(())
+}
+
+fn log_worst_pose(rec: &RecordingStream, slice: &Slice, stats: &SliceStats, mode: WorkingMode) -> rerun::RecordingStreamResult<()> {
+    let Some(worst) = stats.worst_alpha else { return Ok(()) };
+    let tt = slice.tt_at(worst.pixel).expect("worst pixel is inside the disc");
+    let r0 = orientation_from_tt(tt);
+    let Ok(q0) = crate::agile_eye::inverse_kinematics(&r0, mode) else { return Ok(()) };
+    let dq = worst.joint_offsets_deg.map(f64::to_radians);
+    let q1 = [q0[0] + dq[0], q0[1] + dq[1], q0[2] + dq[2]];
+    let Ok(r1) = crate::agile_eye::direct_kinematics_in_mode(&q1, mode) else { return Ok(()) };
+    log_robot(rec, "robot/nominal", &RobotDrawing::new(&q0, &r0), colors::NOMINAL, false)?;
+    log_robot(rec, "robot/actual", &RobotDrawing::new(&q1, &r1), colors::ACTUAL, false)?;
+    Ok(())
+}
+
+fn log_stats(rec: &RecordingStream, stats: &SliceStats) -> rerun::RecordingStreamResult<()> {
+    for (path, v) in [
+        ("stats/alpha_max_deg/max", stats.alpha_max_deg.max),
+        ("stats/alpha_max_deg/mean", stats.alpha_max_deg.mean),
+        ("stats/beta_max_deg/max", stats.beta_max_deg.max),
+        ("stats/beta_max_deg/mean", stats.beta_max_deg.mean),
+        ("stats/singular_pixels", stats.pixels.singular as f64),
+    ] {
+        if v.is_finite() {
+            rec.log(path, &rerun::Scalars::single(v))?;
+        }
+    }
+    Ok(())
+}
+
+/// The per-slice note.
+pub fn slice_markdown(s: &SliceStats) -> String {
+    let worst = |w: &Option<crate::sweep::stats::Worst>| match w {
+        Some(w) => format!(
+            "{:.4}° at (φ, θ) = ({:.1}°, {:.1}°), joint offsets ({:+.4}°, {:+.4}°, {:+.4}°), {}",
+            w.value_deg, w.tt_deg[0], w.tt_deg[1], w.joint_offsets_deg[0], w.joint_offsets_deg[1], w.joint_offsets_deg[2], w.location
+        ),
+        None => "no valid pixel".to_owned(),
+    };
+    let a = &s.argmax;
+    format!(
+        "## Slice σ = {}°\n\n\
+         | | max | mean | median |\n|---|---|---|---|\n\
+         | α_max (deg) | {:.4} | {:.4} | {:.4} |\n| β_max (deg) | {:.4} | {:.4} | {:.4} |\n\n\
+         Worst α: {}.\n\nWorst β: {}.\n\n\
+         Pixels: {} valid, {} singular (NaN), {} outside the disc.\n\n\
+         Where the maximum lies in the joint-error box (pixels): α: {} corner, {} edge, {} face, {} inside; \
+         β: {} corner, {} edge, {} face, {} inside.\n",
+        s.sigma_deg,
+        s.alpha_max_deg.max, s.alpha_max_deg.mean, s.alpha_max_deg.median,
+        s.beta_max_deg.max, s.beta_max_deg.mean, s.beta_max_deg.median,
+        worst(&s.worst_alpha), worst(&s.worst_beta),
+        s.pixels.valid, s.pixels.singular, s.pixels.outside,
+        a.alpha.corner, a.alpha.edge, a.alpha.face, a.alpha.inside,
+        a.beta.corner, a.beta.edge, a.beta.face, a.beta.inside,
+    )
+}
+
+fn map_view(name: &str, map: &str) -> Spatial2DView {
+    Spatial2DView::new(name).with_origin("/").with_contents([
+        format!("+ /maps/{map}"),
+        "+ /polar/**".to_owned(),
+        "+ /singularities/slice/**".to_owned(),
+        "+ /legend/**".to_owned(),
+    ])
+}
+
+/// The layout: alpha and beta maps (with tabs for amplification and argmax), the robot,
+/// the T&T singularity space, the statistics and the notes.
+pub fn blueprint() -> Blueprint {
+    let argmax_view = |name: &str, m: &str| {
+        Spatial2DView::new(name).with_origin("/").with_contents([
+            format!("+ /maps/argmax/{m}"),
+            "+ /polar/**".to_owned(),
+            "+ /singularities/slice/**".to_owned(),
+        ])
+    };
+    let alpha = Tabs::new([
+        map_view("α max (deg)", "alpha_max_deg").into(),
+        map_view("α amplification (α max / ε)", "alpha_amplification").into(),
+        argmax_view("α argmax in the box", "alpha").into(),
+    ]);
+    let beta = Tabs::new([
+        map_view("β max (deg)", "beta_max_deg").into(),
+        map_view("β amplification (β max / ε)", "beta_amplification").into(),
+        argmax_view("β argmax in the box", "beta").into(),
+    ]);
+    let robot = Tabs::new([
+        Spatial3DView::new("Agile Eye at the slice's worst α").with_origin("/robot").into(),
+        Spatial3DView::new("Agile Eye at home").with_origin("/home").into(),
+    ]);
+    let right = Vertical::new([
+        robot.into(),
+        Spatial3DView::new("Singularities in T&T space (θcosφ, θsinφ, σ) deg").with_origin("/singularities/tt_space").into(),
+        TimeSeriesView::new("Statistics over σ").with_origin("/stats").into(),
+        Tabs::new([
+            TextDocumentView::new("This slice").with_origin("/notes/slice").into(),
+            TextDocumentView::new("About").with_origin("/notes/about").into(),
+        ])
+        .into(),
+    ]);
+    Blueprint::new(Horizontal::new([alpha.into(), beta.into(), right.into()]).with_column_shares([1.0f32, 1.0, 0.8]))
+        .with_auto_views(false)
+        .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+}
+
+/// The markdown note on what the recording shows.
+pub fn about_markdown(params_md: &str, layout: &Layout) -> String {
+    let p = layout.raster.pixels;
+    format!(
+        "# Rotational accuracy of the Agile Eye\n\n\
+         After Briot & Bonev, *A pair of measures of rotational error for axisymmetric robot end-effectors*. \
+         For each torsion slice σ (the timeline `sigma_deg`), each pixel is a nominal orientation with T&T angles \
+         (φ, θ, σ); every actuated joint errs within ±ε, and the maps show the largest resulting errors of the camera:\n\n\
+         - **α**: tilt of its axis of symmetry (1,1,1)/√3, degrees;\n\
+         - **β**: torsion about that axis, degrees.\n\n\
+         ## Parameters\n\n{params_md}\n\
+         ## Reading the maps\n\n\
+         Polar plots: the centre is θ = 0, the rim θ = {:.0}°; azimuth φ is counter-clockwise from the right (φ = 0). \
+         Rings every 15° of tilt. Pixel (col, row) of the {p} x {p} image has its centre at \
+         x = (col + 0.5 − P/2)·2θmax/P, y = (P/2 − row − 0.5)·2θmax/P, θ = hypot(x, y), φ = atan2(y, x). \
+         The colour scale is the same on every slice and for α and β: 0 to {:.4}° (viridis; brighter is worse; values \
+         above are clipped). Pixels outside the disc, or where the nominal or a perturbed pose is singular or leaves \
+         its assembly mode, are NaN (no value on hover).\n\n\
+         Red crosses are where the slice meets the singularity curves C1+, C2+, C3+; at σ = 120° the slice contains \
+         the curves C1−, C2−, C3− whole (dashed). Errors grow without bound toward them.\n\n\
+         The amplification tabs show α_max/ε and β_max/ε (shared scale 0 to {:.1}); the argmax tabs show where in the \
+         joint-error box the maximum was found: corner, edge, face or inside.\n\n\
+         The 3D view poses the robot at the slice's worst-α pixel: blue is nominal, orange the worst actual pose \
+         (platform and camera axis).\n",
+        layout.raster.theta_max.to_degrees(),
+        layout.color_max_deg,
+        layout.amplification_max,
+    )
+}

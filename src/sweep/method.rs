@@ -1,0 +1,240 @@
+//! Maximising alpha and beta over the joint-error box of one nominal pose: the swappable
+//! piece of the sweep ([`Maximizer`]), with the paper's grid and the box's corners.
+
+use crate::agile_eye::dk::solve_platform_axes;
+use crate::agile_eye::{Joints, intermediate_axis, platform_axes};
+use crate::rotation_error::HalfTangents;
+use nalgebra::{Rotation3, Vector3};
+
+/// Where in the box `[-eps, eps]^3` a maximum was reached, by the number of joint offsets
+/// at an end of their interval: 3 corner, 2 edge, 1 face, 0 inside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BoxLocation {
+    /// All three joints at an end.
+    Corner,
+    /// Two joints at an end.
+    Edge,
+    /// One joint at an end.
+    Face,
+    /// No joint at an end.
+    Inside,
+}
+
+impl BoxLocation {
+    /// From the number of joint offsets at an end of their interval.
+    pub fn from_ends(at_end: usize) -> Self {
+        match at_end {
+            3 => BoxLocation::Corner,
+            2 => BoxLocation::Edge,
+            1 => BoxLocation::Face,
+            _ => BoxLocation::Inside,
+        }
+    }
+
+    /// `"corner"`, `"edge"`, `"face"`, `"inside"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoxLocation::Corner => "corner",
+            BoxLocation::Edge => "edge",
+            BoxLocation::Face => "face",
+            BoxLocation::Inside => "inside",
+        }
+    }
+
+    /// All four, in order.
+    pub const ALL: [BoxLocation; 4] =
+        [BoxLocation::Corner, BoxLocation::Edge, BoxLocation::Face, BoxLocation::Inside];
+}
+
+/// A nominal pose prepared for fast evaluation of the error pair of perturbed poses.
+#[derive(Clone, Copy, Debug)]
+pub struct Nominal {
+    /// Nominal joints, radians.
+    pub q0: Joints,
+    /// Joint-error half-width, radians.
+    pub eps: f64,
+    /// Working-mode signs `eps_i`.
+    pub signs: [f64; 3],
+    /// Nominal platform axes `v_i` (base frame).
+    v0: [Vector3<f64>; 3],
+    /// `d0 x v0_i`, so that the twist `(sum_i v0_i x v_i) . d0 = sum_i v_i . (d0 x v0_i)`.
+    g: [Vector3<f64>; 3],
+    /// Nominal axis of symmetry in the base frame, `d0 = R0 a`.
+    d0: Vector3<f64>,
+    /// The axis of symmetry in the platform frame, reordered to the platform axes:
+    /// `R a = a_x v3 + a_y v1 + a_z v2`.
+    a: [f64; 3],
+}
+
+/// A perturbed pose the sweep must not give a number for: the direct kinematics
+/// degenerates, leaves the nominal's working mode (a singularity was crossed), or lands
+/// more than 120 deg away (another assembly mode).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LeftAssemblyMode;
+
+/// Below this `min |u_i x v_i|` at a sample the pixel counts as singular.
+pub const SAMPLE_SINGULAR_SINE: f64 = 1e-9;
+
+impl Nominal {
+    /// Prepares the nominal pose `r0` with joints `q0` (in working mode `signs`) and the
+    /// unit axis of symmetry `axis` in the platform frame.
+    pub fn new(r0: &Rotation3<f64>, q0: Joints, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Self {
+        let v0 = platform_axes(r0);
+        let d0 = r0 * axis;
+        let g = v0.map(|v| d0.cross(&v));
+        Nominal { q0, eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x] }
+    }
+
+    /// `(tan^2(alpha/2), tan^2(beta/2))` at the perturbed intermediate axes `w`, both
+    /// monotone in the pair. Tilt: `tan(alpha/2) = |d0 x d1| / (1 + d0 . d1)`. Torsion: the
+    /// relative rotation's quaternion scaled by `4w` is `(1 + tr, sum_i v0_i x v_i)` in the
+    /// base frame, and its twist about `d0` gives `tan(beta/2) = |t| / (1 + tr)`.
+    #[inline(always)]
+    pub fn half_tangents_sq(&self, w: &[Vector3<f64>; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+        let (v, min_sine) = solve_platform_axes(w, &self.signs).ok_or(LeftAssemblyMode)?;
+        let one_plus_trace = 1.0 + self.v0[0].dot(&v[0]) + self.v0[1].dot(&v[1]) + self.v0[2].dot(&v[2]);
+        // 1 + tr = 2 + 2 cos(angle): below 1 the relative rotation exceeds 120 deg.
+        if !(one_plus_trace >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+            return Err(LeftAssemblyMode);
+        }
+        let t = self.g[0].dot(&v[0]) + self.g[1].dot(&v[1]) + self.g[2].dot(&v[2]);
+        let d1 = v[0] * self.a[0] + v[1] * self.a[1] + v[2] * self.a[2];
+        let sin2 = self.d0.cross(&d1).norm_squared();
+        let cos1 = 1.0 + self.d0.dot(&d1);
+        Ok((sin2 / (cos1 * cos1), t * t / (one_plus_trace * one_plus_trace)))
+    }
+
+    /// The error pair (radians) at joint offsets `dq` (radians).
+    pub fn error_at(&self, dq: &[f64; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+        let w = [0, 1, 2].map(|i| intermediate_axis(i, self.q0[i] + dq[i]));
+        let (a2, b2) = self.half_tangents_sq(&w)?;
+        let pair = HalfTangents { alpha: a2.sqrt(), beta: b2.sqrt() }.to_pair();
+        Ok((pair.alpha, pair.beta))
+    }
+}
+
+/// The largest value of one measure over the box, and where.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extremum {
+    /// The maximum, radians.
+    pub value: f64,
+    /// Joint offsets where it was reached, radians.
+    pub offsets: [f64; 3],
+    /// Where in the box that is.
+    pub location: BoxLocation,
+}
+
+/// The maxima of alpha and beta over the box of one pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelMax {
+    /// Largest alpha.
+    pub alpha: Extremum,
+    /// Largest beta.
+    pub beta: Extremum,
+    /// Direct-kinematics evaluations spent.
+    pub evaluations: u64,
+}
+
+/// A way of maximising alpha and beta over the joint-error box of a nominal pose.
+pub trait Maximizer: Sync {
+    /// Short name, as given to `--method`.
+    fn name(&self) -> &'static str;
+    /// The maxima, or [`LeftAssemblyMode`] if any evaluated pose is singular.
+    fn maximize(&self, nominal: &Nominal) -> Result<PixelMax, LeftAssemblyMode>;
+}
+
+/// Running maximum of the two half-tangents over samples, with the sample's indices.
+struct Best {
+    a2: f64,
+    b2: f64,
+    at_a: [usize; 3],
+    at_b: [usize; 3],
+}
+
+impl Best {
+    fn new() -> Self {
+        Best { a2: -1.0, b2: -1.0, at_a: [0; 3], at_b: [0; 3] }
+    }
+
+    #[inline(always)]
+    fn update(&mut self, (a2, b2): (f64, f64), at: [usize; 3]) {
+        // Strict comparisons: the first maximum in loop order wins, so results are reproducible.
+        if a2 > self.a2 {
+            self.a2 = a2;
+            self.at_a = at;
+        }
+        if b2 > self.b2 {
+            self.b2 = b2;
+            self.at_b = at;
+        }
+    }
+
+    /// Converts to extrema, with offsets `offset(i, index)` and `n` samples per joint.
+    fn finish(&self, offset: impl Fn(usize) -> f64, n: usize, evaluations: u64) -> PixelMax {
+        let extremum = |t2: f64, at: [usize; 3]| {
+            let ends = at.iter().filter(|&&k| k == 0 || k == n - 1).count();
+            Extremum {
+                value: 2.0 * t2.sqrt().atan(),
+                offsets: at.map(&offset),
+                location: BoxLocation::from_ends(ends),
+            }
+        };
+        PixelMax { alpha: extremum(self.a2, self.at_a), beta: extremum(self.b2, self.at_b), evaluations }
+    }
+}
+
+/// The paper's method: `samples` values per joint, both ends included, `samples^3`
+/// direct-kinematics solves per pixel. The `3 samples` intermediate axes are computed
+/// once per pixel, not per sample.
+#[derive(Clone, Copy, Debug)]
+pub struct Grid {
+    /// Values per joint, at least 2.
+    pub samples: usize,
+}
+
+impl Grid {
+    /// The `k`-th of `n` offsets in `[-eps, eps]`, ends exact.
+    pub fn offset(eps: f64, k: usize, n: usize) -> f64 {
+        if k + 1 == n { eps } else { eps * (2.0 * k as f64 / (n - 1) as f64 - 1.0) }
+    }
+
+    fn maximize_samples(&self, nominal: &Nominal, n: usize) -> Result<PixelMax, LeftAssemblyMode> {
+        let axes = |i: usize| -> Vec<Vector3<f64>> {
+            (0..n).map(|k| intermediate_axis(i, nominal.q0[i] + Self::offset(nominal.eps, k, n))).collect()
+        };
+        let (w1, w2, w3) = (axes(0), axes(1), axes(2));
+        let mut best = Best::new();
+        for (i, a) in w1.iter().enumerate() {
+            for (j, b) in w2.iter().enumerate() {
+                for (k, c) in w3.iter().enumerate() {
+                    best.update(nominal.half_tangents_sq(&[*a, *b, *c])?, [i, j, k]);
+                }
+            }
+        }
+        Ok(best.finish(|k| Self::offset(nominal.eps, k, n), n, (n * n * n) as u64))
+    }
+}
+
+impl Maximizer for Grid {
+    fn name(&self) -> &'static str {
+        "grid"
+    }
+
+    fn maximize(&self, nominal: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
+        self.maximize_samples(nominal, self.samples)
+    }
+}
+
+/// The 8 corners of the box only: the grid with 2 samples per joint.
+#[derive(Clone, Copy, Debug)]
+pub struct Corners;
+
+impl Maximizer for Corners {
+    fn name(&self) -> &'static str {
+        "corners"
+    }
+
+    fn maximize(&self, nominal: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
+        Grid { samples: 2 }.maximize_samples(nominal, 2)
+    }
+}

@@ -1,0 +1,144 @@
+//! The paper's Section 3.1 as a parallel engine: for each torsion slice sigma, the maximal
+//! alpha and beta over the joint-error box at every pixel of the `(phi, theta)` disc.
+//!
+//! Free of I/O and of Rerun: [`sweep_slice`] returns a [`Slice`], the caller logs or
+//! summarises it. Parallel over pixels (rayon); each pixel is computed alone and in a fixed
+//! order, so results are bitwise identical for any thread count.
+
+pub mod method;
+pub mod raster;
+pub mod stats;
+
+pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, PixelMax};
+pub use raster::Raster;
+pub use stats::SliceStats;
+
+use crate::agile_eye::{WorkingMode, camera_axis, inverse_kinematics, orientation_from_tt};
+use crate::tilt_torsion::TiltTorsion;
+use rayon::prelude::*;
+
+/// What the sweep computes: one map set per torsion in `sigmas`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepParams {
+    /// Torsion slices, degrees.
+    pub sigmas_deg: Vec<f64>,
+    /// The disc and its sampling.
+    pub raster: Raster,
+    /// Joint-error half-width, radians.
+    pub eps: f64,
+    /// Working mode of the whole map.
+    pub mode: WorkingMode,
+}
+
+/// The outcome at one pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pixel {
+    /// Outside the disc.
+    Outside,
+    /// The nominal pose, or a perturbed one, is singular or leaves the assembly mode.
+    Singular,
+    /// The maxima.
+    Valid(PixelMax),
+}
+
+/// One torsion slice: every pixel's outcome, row-major (`index = col + row * P`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slice {
+    /// Torsion, degrees, as given.
+    pub sigma_deg: f64,
+    /// Torsion, radians.
+    pub sigma: f64,
+    /// The raster the pixels are on.
+    pub raster: Raster,
+    /// Joint-error half-width, radians.
+    pub eps: f64,
+    /// Outcomes.
+    pub pixels: Vec<Pixel>,
+}
+
+impl Slice {
+    /// A map of one quantity of the valid pixels, NaN elsewhere, as f32.
+    pub fn map(&self, f: impl Fn(&PixelMax) -> f64) -> Vec<f32> {
+        self.pixels
+            .iter()
+            .map(|p| match p {
+                Pixel::Valid(m) => f(m) as f32,
+                _ => f32::NAN,
+            })
+            .collect()
+    }
+
+    /// `alpha_max`, degrees.
+    pub fn alpha_max_deg(&self) -> Vec<f32> {
+        self.map(|m| m.alpha.value.to_degrees())
+    }
+
+    /// `beta_max`, degrees.
+    pub fn beta_max_deg(&self) -> Vec<f32> {
+        self.map(|m| m.beta.value.to_degrees())
+    }
+
+    /// Local amplification `alpha_max / eps`.
+    pub fn alpha_amplification(&self) -> Vec<f32> {
+        self.map(|m| m.alpha.value / self.eps)
+    }
+
+    /// Local amplification `beta_max / eps`.
+    pub fn beta_amplification(&self) -> Vec<f32> {
+        self.map(|m| m.beta.value / self.eps)
+    }
+
+    /// The T&T angles of pixel `index` in this slice.
+    pub fn tt_at(&self, index: usize) -> Option<TiltTorsion> {
+        self.raster.phi_theta_at(index).map(|(phi, theta)| TiltTorsion::new(phi, theta, self.sigma))
+    }
+
+    /// Summary statistics.
+    pub fn stats(&self) -> SliceStats {
+        SliceStats::of(self)
+    }
+}
+
+/// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
+/// `None` where the pose itself is singular (its IK is undefined).
+pub fn nominal_at(tt: TiltTorsion, eps: f64, mode: WorkingMode) -> Option<Nominal> {
+    let r0 = orientation_from_tt(tt);
+    let q0 = inverse_kinematics(&r0, mode).ok()?;
+    Some(Nominal::new(&r0, q0, eps, mode.signs(), &camera_axis().axis().into_inner()))
+}
+
+/// Computes the slice of torsion `sigma_deg` (degrees) with `method`, calling `progress(n)` as pixels complete (from any
+/// thread), in the current rayon pool.
+pub fn sweep_slice(
+    params: &SweepParams,
+    sigma_deg: f64,
+    method: &dyn Maximizer,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Slice {
+    let raster = params.raster;
+    let sigma = sigma_deg.to_radians();
+    let pixels: Vec<Pixel> = (0..raster.len())
+        .into_par_iter()
+        .with_min_len(8)
+        .map(|index| {
+            let pixel = match raster.phi_theta_at(index) {
+                None => Pixel::Outside,
+                Some((phi, theta)) => {
+                    match nominal_at(TiltTorsion::new(phi, theta, sigma), params.eps, params.mode) {
+                        None => Pixel::Singular,
+                        Some(nominal) => match method.maximize(&nominal) {
+                            Ok(m) => Pixel::Valid(m),
+                            Err(_) => Pixel::Singular,
+                        },
+                    }
+                }
+            };
+            // Report in batches of a row to keep the counter off the hot path.
+            if (index + 1) % raster.pixels == 0 {
+                progress(raster.pixels as u64);
+            }
+            pixel
+        })
+        .collect();
+    Slice { sigma_deg, sigma, raster, eps: params.eps, pixels }
+}

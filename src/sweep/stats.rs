@@ -1,0 +1,155 @@
+//! Per-slice statistics of the maps: what the summary JSON and the recording report.
+
+use super::{BoxLocation, Extremum, Pixel, PixelMax, Slice};
+use serde::Serialize;
+
+/// `max`, `mean` and `median` of one map over the valid pixels, degrees.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Distribution {
+    pub max: f64,
+    pub mean: f64,
+    pub median: f64,
+}
+
+impl Distribution {
+    /// Of `values` (sorted in place); all NaN when empty.
+    fn of(values: &mut [f64]) -> Self {
+        if values.is_empty() {
+            return Distribution { max: f64::NAN, mean: f64::NAN, median: f64::NAN };
+        }
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        let median = if n % 2 == 1 { values[n / 2] } else { 0.5 * (values[n / 2 - 1] + values[n / 2]) };
+        Distribution { max: values[n - 1], mean: values.iter().sum::<f64>() / n as f64, median }
+    }
+}
+
+/// The worst pixel of one measure.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Worst {
+    /// Nominal T&T angles `[phi, theta, sigma]`, degrees.
+    pub tt_deg: [f64; 3],
+    /// Pixel index `col + row * P`.
+    pub pixel: usize,
+    /// The maximum, degrees.
+    pub value_deg: f64,
+    /// Joint offsets at which it is reached, degrees.
+    pub joint_offsets_deg: [f64; 3],
+    /// Where in the box.
+    pub location: &'static str,
+}
+
+/// Pixel counts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct PixelCounts {
+    pub valid: usize,
+    pub outside: usize,
+    pub singular: usize,
+}
+
+/// How many pixels had their maximum at a corner, on an edge, on a face, inside the box.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct LocationCounts {
+    pub corner: usize,
+    pub edge: usize,
+    pub face: usize,
+    pub inside: usize,
+}
+
+impl LocationCounts {
+    fn add(&mut self, l: BoxLocation) {
+        match l {
+            BoxLocation::Corner => self.corner += 1,
+            BoxLocation::Edge => self.edge += 1,
+            BoxLocation::Face => self.face += 1,
+            BoxLocation::Inside => self.inside += 1,
+        }
+    }
+
+    /// Fraction of pixels whose maximum is strictly inside the box.
+    pub fn inside_fraction(&self) -> f64 {
+        let n = self.corner + self.edge + self.face + self.inside;
+        if n == 0 { f64::NAN } else { self.inside as f64 / n as f64 }
+    }
+}
+
+/// `{"alpha": ..., "beta": ...}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ByMeasure<T> {
+    pub alpha: T,
+    pub beta: T,
+}
+
+/// Everything the summary reports of one slice.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SliceStats {
+    pub sigma_deg: f64,
+    pub alpha_max_deg: Distribution,
+    pub beta_max_deg: Distribution,
+    /// `None` when no pixel is valid.
+    pub worst_alpha: Option<Worst>,
+    pub worst_beta: Option<Worst>,
+    pub pixels: PixelCounts,
+    pub argmax: ByMeasure<LocationCounts>,
+    /// Direct-kinematics evaluations spent on the slice.
+    pub evaluations: u64,
+}
+
+impl SliceStats {
+    /// Of a computed slice.
+    pub fn of(slice: &Slice) -> Self {
+        let mut counts = PixelCounts::default();
+        let mut argmax = ByMeasure { alpha: LocationCounts::default(), beta: LocationCounts::default() };
+        let (mut alphas, mut betas) = (Vec::new(), Vec::new());
+        let mut worst: ByMeasure<Option<(usize, Extremum)>> = ByMeasure { alpha: None, beta: None };
+        let mut evaluations = 0;
+        for (index, p) in slice.pixels.iter().enumerate() {
+            match p {
+                Pixel::Outside => counts.outside += 1,
+                Pixel::Singular => counts.singular += 1,
+                Pixel::Valid(m) => {
+                    counts.valid += 1;
+                    evaluations += m.evaluations;
+                    argmax.alpha.add(m.alpha.location);
+                    argmax.beta.add(m.beta.location);
+                    alphas.push(m.alpha.value.to_degrees());
+                    betas.push(m.beta.value.to_degrees());
+                    let keep = |w: &mut Option<(usize, Extremum)>, e: &Extremum| {
+                        if w.is_none_or(|(_, b)| e.value > b.value) {
+                            *w = Some((index, *e));
+                        }
+                    };
+                    keep(&mut worst.alpha, &m.alpha);
+                    keep(&mut worst.beta, &m.beta);
+                }
+            }
+        }
+        let describe = |w: Option<(usize, Extremum)>| {
+            w.map(|(pixel, e)| Worst {
+                tt_deg: slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees(),
+                pixel,
+                value_deg: e.value.to_degrees(),
+                joint_offsets_deg: e.offsets.map(f64::to_degrees),
+                location: e.location.name(),
+            })
+        };
+        SliceStats {
+            sigma_deg: slice.sigma_deg,
+            alpha_max_deg: Distribution::of(&mut alphas),
+            beta_max_deg: Distribution::of(&mut betas),
+            worst_alpha: describe(worst.alpha),
+            worst_beta: describe(worst.beta),
+            pixels: counts,
+            argmax,
+            evaluations,
+        }
+    }
+}
+
+/// The `PixelMax` of a valid pixel, for callers that index the slice.
+pub fn valid(p: &Pixel) -> Option<&PixelMax> {
+    match p {
+        Pixel::Valid(m) => Some(m),
+        _ => None,
+    }
+}
