@@ -6,9 +6,10 @@
 //! |---|---|---|
 //! | `maps/alpha_max_deg`, `maps/beta_max_deg` | `DepthImage` f32, degrees, NaN outside/singular | per slice |
 //! | `maps/alpha_amplification`, `maps/beta_amplification` | `DepthImage` f32, alpha_max/eps | per slice |
+//! | `maps/mask` | `Image` RGBA: opaque outside the disc and at singular pixels | per slice |
 //! | `maps/argmax/alpha`, `maps/argmax/beta` | `SegmentationImage` u8 (1 corner, 2 edge, 3 face, 4 inside) | per slice |
 //! | `polar/rings`, `polar/spokes`, `polar/labels` | `LineStrips2D`, `Points2D` | static |
-//! | `legend/gradient`, `legend/labels` | `Boxes2D`, `Points2D` | static |
+//! | `legend/gradient`, `legend/labels` | `LineStrips2D` colour cells, `Points2D` | static |
 //! | `singularities/slice/points` | `LineStrips2D` crosses | per slice |
 //! | `singularities/slice/curves` | `LineStrips2D` dashed | per slice |
 //! | `singularities/tt_space/curves`, `singularities/tt_space/slice` | `LineStrips3D` | static / per slice |
@@ -99,13 +100,14 @@ fn log_polar_frame(rec: &RecordingStream, raster: &Raster) -> rerun::RecordingSt
     )?;
     let mut positions = Vec::new();
     let mut labels = Vec::new();
-    for (theta, _) in &rings {
-        positions.push(geometry::label_at(raster, 75f64.to_radians(), *theta));
-        labels.push(format!("θ={:.0}°", theta.to_degrees()));
+    // Every other ring is labelled, along the 105 deg azimuth (between spokes).
+    for (theta, _) in rings.iter().skip(1).step_by(2) {
+        positions.push(geometry::label_at(raster, 105f64.to_radians(), *theta));
+        labels.push(format!("θ {:.0}°", theta.to_degrees()));
     }
-    for (phi, _) in &spokes {
-        positions.push(geometry::label_at(raster, *phi, raster.theta_max * 1.08));
-        labels.push(format!("φ={:.0}°", phi.to_degrees()));
+    for (phi, _) in spokes.iter().step_by(2) {
+        positions.push(geometry::label_at(raster, *phi, raster.theta_max * 0.93));
+        labels.push(format!("φ {:.0}°", phi.to_degrees()));
     }
     rec.log_static(
         "polar/labels",
@@ -119,24 +121,28 @@ fn log_polar_frame(rec: &RecordingStream, raster: &Raster) -> rerun::RecordingSt
 }
 
 fn log_legend(rec: &RecordingStream, layout: &Layout) -> rerun::RecordingStreamResult<()> {
+    // Below the disc, inside the view's bounds: x across [0.1 P, 0.9 P], y at 1.04 P.
     let p = layout.raster.pixels as f32;
-    let (x0, w) = (p * 1.12, p * 0.04);
-    let (top, bottom) = (p * 0.1, p * 0.9);
+    let (left, right) = (p * 0.1, p * 0.9);
+    let (y0, h) = (p * 1.03, p * 0.035);
     let n = 64;
-    let h = (bottom - top) / n as f32;
-    let mins: Vec<[f32; 2]> = (0..n).map(|k| [x0, bottom - (k + 1) as f32 * h]).collect();
+    let w = (right - left) / n as f32;
+    // Boxes2D draws outlines only: each colour cell is a short, thick line instead.
+    let cells: Vec<geometry::Strip2> =
+        (0..n).map(|k| vec![[left + k as f32 * w, y0 + h / 2.0], [left + (k + 1) as f32 * w, y0 + h / 2.0]]).collect();
     let colors: Vec<[u8; 3]> = (0..n).map(|k| colormap::viridis((k as f64 + 0.5) / n as f64)).collect();
     rec.log_static(
         "legend/gradient",
-        &rerun::Boxes2D::from_mins_and_sizes(mins, vec![[w, h]; n])
+        &rerun::LineStrips2D::new(cells)
             .with_colors(colors)
+            .with_radii([rerun::Radius::new_scene_units(h / 2.0)])
             .with_draw_order(45.0),
     )?;
     let max = layout.color_max_deg;
     let ticks = [0.0, 0.25, 0.5, 0.75, 1.0];
-    let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [x0 + w * 1.6, bottom - (bottom - top) * *t as f32]).collect();
+    let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [left + (right - left) * *t as f32, y0 + h * 2.2]).collect();
     let mut labels: Vec<String> = ticks.iter().map(|t| format!("{:.3}°", max * t)).collect();
-    labels[4] = format!("≥ {:.3}° (α, β max)", max);
+    labels[4] = format!("≥{:.3}°", max);
     rec.log_static(
         "legend/labels",
         &rerun::Points2D::new(positions)
@@ -246,6 +252,18 @@ fn log_maps(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::Rec
             })
             .collect()
     };
+    // The viewer paints NaN depth with the colour map's first colour: cover it with an
+    // opaque mask (dark outside the disc, grey at singular pixels), transparent elsewhere.
+    let mask: Vec<u8> = slice
+        .pixels
+        .iter()
+        .flat_map(|px| match px {
+            Pixel::Outside => [18, 18, 18, 255],
+            Pixel::Singular => [128, 128, 128, 255],
+            Pixel::Valid(_) => [0, 0, 0, 0],
+        })
+        .collect();
+    rec.log("maps/mask", &rerun::Image::from_rgba32(mask, [p as u32, p as u32]).with_opacity(0.99).with_draw_order(-5.0))?;
     let fmt = rerun::ImageFormat::segmentation([p as u32, p as u32], rerun::ChannelDatatype::U8);
     rec.log("maps/argmax/alpha", &rerun::SegmentationImage::new(class(true), fmt).with_opacity(1.0))?;
     rec.log("maps/argmax/beta", &rerun::SegmentationImage::new(class(false), fmt).with_opacity(1.0))?;
@@ -343,6 +361,7 @@ pub fn slice_markdown(s: &SliceStats) -> String {
 fn map_view(name: &str, map: &str) -> Spatial2DView {
     Spatial2DView::new(name).with_origin("/").with_contents([
         format!("+ /maps/{map}"),
+        "+ /maps/mask".to_owned(),
         "+ /polar/**".to_owned(),
         "+ /singularities/slice/**".to_owned(),
         "+ /legend/**".to_owned(),
