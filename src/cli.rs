@@ -43,13 +43,13 @@ pub struct SweepArgs {
     #[arg(long, default_value = "0:30:120", value_parser = parse_sigmas, allow_hyphen_values = true)]
     pub sigma: Sigmas,
     /// Radius of the (phi, theta) disc: largest tilt swept, degrees, in (0, 180).
-    #[arg(long, default_value_t = 90.0, value_parser = parse_theta_max)]
+    #[arg(long, default_value_t = 90.0, value_parser = parse_theta_max, allow_hyphen_values = true)]
     pub theta_max: f64,
     /// Map size P (P x P pixels), odd, 3 to 2001.
     #[arg(long, default_value_t = 181, value_parser = parse_pixels)]
     pub pixels: usize,
     /// Joint-error half-width eps, degrees: each actuated joint errs within +-eps.
-    #[arg(long, default_value_t = 0.01, value_parser = parse_eps)]
+    #[arg(long, default_value_t = 0.01, value_parser = parse_eps, allow_hyphen_values = true)]
     pub eps: f64,
     /// Grid samples per joint N (both ends included), 2 to 501.
     #[arg(long, default_value_t = 11, value_parser = parse_samples)]
@@ -85,7 +85,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub recording_id: Option<String>,
     /// Upper end of the shared colour scale of the alpha and beta maps, degrees (default 6 eps).
-    #[arg(long, value_name = "DEG", value_parser = parse_positive)]
+    #[arg(long, value_name = "DEG", value_parser = parse_positive, allow_hyphen_values = true)]
     pub color_max: Option<f64>,
     /// No progress bar and no report.
     #[arg(short, long)]

@@ -1,0 +1,157 @@
+//! The recording, decoded with the crate's own decoder: a redacted snapshot of what is
+//! logged (entity paths, archetypes, timelines, numeric summaries of the maps), map values
+//! against the engine's direct output, determinism, and a complete decode.
+
+use assert_cmd::Command;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use rotacc::agile_eye::WorkingMode;
+use rotacc::sweep::{Grid, Raster, SweepParams, sweep_slice};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+const ARGS: [&str; 8] = ["--sigma", "0,120", "--pixels", "31", "--samples", "3", "--eps", "0.02"];
+
+fn record(path: &Path) {
+    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
+}
+
+/// Every recording-store chunk, decoded. Panics on a decode error or trailing bytes.
+fn decode(path: &Path) -> (Vec<Chunk>, usize) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut iter = DecoderApp::decode_eager(bytes.as_slice()).expect("an RRD file");
+    let mut chunks = Vec::new();
+    let mut blueprint_msgs = 0;
+    for msg in iter.by_ref() {
+        match msg.expect("decodes") {
+            LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+                if store.kind() == rerun::StoreKind::Recording {
+                    chunks.push(chunk);
+                } else {
+                    blueprint_msgs += 1;
+                }
+            }
+            LogMsg::SetStoreInfo(_) | LogMsg::BlueprintActivationCommand(_) => {}
+        }
+    }
+    assert_eq!(iter.num_bytes_processed(), bytes.len() as u64, "the decoder stopped early (corrupt or truncated file)");
+    (chunks, blueprint_msgs)
+}
+
+/// The f32 pixels of every DepthImage row of `entity`, by `sigma_deg`.
+fn depth_maps(chunks: &[Chunk], entity: &str) -> BTreeMap<i64, Vec<f32>> {
+    let buf = rerun::DepthImage::descriptor_buffer().component;
+    let mut out = BTreeMap::new();
+    for c in chunks.iter().filter(|c| c.entity_path().to_string() == entity) {
+        let times = c.timelines()[&rerun::TimelineName::from("sigma_deg")].times_raw().to_vec();
+        for (t, bufs) in times.iter().zip(c.iter_slices::<&[u8]>(buf)) {
+            let px: Vec<f32> = bufs[0].as_slice().chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+            out.insert(*t, px);
+        }
+    }
+    out
+}
+
+/// Rounds to 6 significant digits, so that the snapshot is stable across platforms' libm.
+fn sig6(x: f64) -> String {
+    if x.is_finite() { format!("{:.5e}", x) } else { format!("{x}") }
+}
+
+/// A stable, redacted dump: no ids, no byte offsets.
+fn dump(chunks: &[Chunk]) -> String {
+    let mut entities: BTreeMap<String, (std::collections::BTreeSet<String>, std::collections::BTreeSet<String>, usize, bool)> =
+        BTreeMap::new();
+    for c in chunks {
+        let e = entities.entry(c.entity_path().to_string()).or_default();
+        for d in c.components().component_descriptors() {
+            e.0.insert(format!("{} {}", d.archetype.map_or("-".to_owned(), |a| a.short_name().to_owned()), d.component));
+        }
+        for t in c.timelines().keys() {
+            e.1.insert(t.to_string());
+        }
+        e.2 += c.num_rows();
+        e.3 |= c.is_static();
+    }
+    let mut s = String::new();
+    for (path, (comps, tls, rows, is_static)) in &entities {
+        s += &format!("{path}  rows={rows} static={is_static} timelines={tls:?}\n");
+        for c in comps {
+            s += &format!("    {c}\n");
+        }
+    }
+    for map in ["/maps/alpha_max_deg", "/maps/beta_max_deg", "/maps/alpha_amplification", "/maps/beta_amplification"] {
+        for (t, px) in depth_maps(chunks, map) {
+            let finite: Vec<f64> = px.iter().filter(|x| x.is_finite()).map(|x| *x as f64).collect();
+            let (min, max) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+            let mean = finite.iter().sum::<f64>() / finite.len() as f64;
+            s += &format!(
+                "{map} sigma={t}: {} px, {} finite, min {} max {} mean {}\n",
+                px.len(), finite.len(), sig6(min), sig6(max), sig6(mean)
+            );
+        }
+    }
+    s
+}
+
+#[test]
+fn recording_snapshot() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.rrd");
+    record(&path);
+    let (chunks, blueprint_msgs) = decode(&path);
+    assert!(blueprint_msgs > 0, "the recording carries its blueprint");
+    insta::assert_snapshot!(dump(&chunks));
+}
+
+#[test]
+fn map_values_equal_the_engine_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.rrd");
+    record(&path);
+    let (chunks, _) = decode(&path);
+    let params = SweepParams {
+        sigmas_deg: vec![0.0, 120.0],
+        raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
+        eps: 0.02f64.to_radians(),
+        mode: WorkingMode::HOME,
+    };
+    let alpha = depth_maps(&chunks, "/maps/alpha_max_deg");
+    let beta = depth_maps(&chunks, "/maps/beta_max_deg");
+    assert_eq!(alpha.keys().copied().collect::<Vec<_>>(), vec![0, 120]);
+    for sigma in [0i64, 120] {
+        let slice = sweep_slice(&params, sigma as f64, &Grid { samples: 3 }, &|_| {});
+        let (ea, eb) = (slice.alpha_max_deg(), slice.beta_max_deg());
+        // The center, a pixel on each axis, and every 37th pixel.
+        for index in [15 + 15 * 31, 15 + 2 * 31, 28 + 15 * 31].into_iter().chain((0..31 * 31).step_by(37)) {
+            assert_eq!(alpha[&sigma][index].to_bits(), ea[index].to_bits(), "alpha pixel {index}");
+            assert_eq!(beta[&sigma][index].to_bits(), eb[index].to_bits(), "beta pixel {index}");
+        }
+        assert!(ea[15 + 15 * 31].is_finite() && ea[0].is_nan());
+    }
+}
+
+#[test]
+fn equal_parameters_give_equal_recordings() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.rrd"), dir.path().join("b.rrd"));
+    record(&a);
+    record(&b);
+    // Chunks of different entities may be flushed in any order: compare them sorted.
+    let key = |c: &Chunk| {
+        let t = c.timelines().values().next().map(|t| t.times_raw().to_vec()).unwrap_or_default();
+        (c.entity_path().to_string(), c.is_static(), t)
+    };
+    let (mut ca, _) = decode(&a);
+    let (mut cb, _) = decode(&b);
+    ca.sort_by_key(key);
+    cb.sort_by_key(key);
+    assert_eq!(ca.len(), cb.len());
+    for (x, y) in ca.iter().zip(&cb) {
+        assert_eq!(x.entity_path(), y.entity_path());
+        assert_eq!(x.timelines(), y.timelines());
+        assert_eq!(x.components(), y.components(), "{}", x.entity_path());
+    }
+    // No wall-clock timeline anywhere.
+    assert!(ca.iter().all(|c| c.timelines().keys().all(|t| t.as_str() == "sigma_deg")));
+}
