@@ -1,0 +1,49 @@
+//! `cargo bench`: the sweep's inner loop (direct kinematics + error pair) and the default
+//! sweep (5 slices, P = 181, eps = 0.01 deg), per method. Evaluations per second come
+//! from divan's item counter: one item is one DK + error-pair evaluation.
+
+use divan::counter::ItemsCount;
+use rotacc::agile_eye::WorkingMode;
+use rotacc::sweep::{Corners, Grid, Maximizer, Raster, SweepParams, sweep_slice};
+
+fn main() {
+    divan::main();
+}
+
+fn params(pixels: usize) -> SweepParams {
+    SweepParams {
+        sigmas_deg: vec![0.0, 30.0, 60.0, 90.0, 120.0],
+        raster: Raster { pixels, theta_max: 90f64.to_radians() },
+        eps: 0.01f64.to_radians(),
+        mode: WorkingMode::HOME,
+    }
+}
+
+fn run(p: &SweepParams, m: &dyn Maximizer) -> u64 {
+    p.sigmas_deg.iter().map(|&s| sweep_slice(p, s, m, &|_| {}).stats().evaluations).sum()
+}
+
+/// Grid N = 11 on one 61 x 61 slice (sigma = 0): the inner loop's rate.
+#[divan::bench(sample_count = 10)]
+fn grid_inner_loop(bencher: divan::Bencher) {
+    let mut p = params(61);
+    p.sigmas_deg = vec![0.0];
+    let evaluations = run(&p, &Grid { samples: 11 });
+    bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Grid { samples: 11 }));
+}
+
+/// The default sweep with the paper's grid, N = 11 (about 1.7e8 evaluations).
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn default_sweep_grid_n11(bencher: divan::Bencher) {
+    let p = params(181);
+    let evaluations = run(&p, &Grid { samples: 11 });
+    bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Grid { samples: 11 }));
+}
+
+/// The default sweep on the 8 corners only.
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn default_sweep_corners(bencher: divan::Bencher) {
+    let p = params(181);
+    let evaluations = run(&p, &Corners);
+    bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Corners));
+}
