@@ -176,7 +176,7 @@ pub const MAX_PIXELS: usize = 2001;
 
 fn parse_pixels(s: &str) -> Result<usize, String> {
     let p: usize = s.trim().parse().map_err(|_| format!("pixels {s:?} is not a whole number"))?;
-    if !(3..=MAX_PIXELS).contains(&p) || p % 2 == 0 {
+    if !(3..=MAX_PIXELS).contains(&p) || p.is_multiple_of(2) {
         return Err(format!("pixels must be odd and in [3, {MAX_PIXELS}], got {p}"));
     }
     Ok(p)

@@ -5,6 +5,9 @@
 //! The math modules ([`rotation_error`], [`tilt_torsion`], [`agile_eye`]) do no I/O and
 //! know nothing of Rerun, so that they can be tested and benchmarked alone.
 
+// `!(x > tol)` is used on purpose: unlike `x <= tol` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod agile_eye;
 pub mod cli;
 pub mod error;

@@ -1,7 +1,7 @@
 //! Checking that a matrix is a rotation, and small rotation helpers.
 
 use crate::error::{KinematicsError, ROTATION_TOLERANCE};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Accepts `m` as a rotation if `max |(M^T M - I)_ij| <= 1e-9` and `|det M - 1| <= 1e-9`
 /// ([`ROTATION_TOLERANCE`]); the result is `m` made exactly orthonormal (nearest rotation).
@@ -24,11 +24,6 @@ pub fn try_rotation(m: &Matrix3<f64>) -> Result<Rotation3<f64>, KinematicsError>
         return Err(KinematicsError::NotARotation { orthogonality, det });
     }
     Ok(Rotation3::from_matrix_eps(m, 1e-15, 20, Rotation3::identity()))
-}
-
-/// `Rot(axis, angle)` for a unit axis.
-pub fn about(axis: &Unit<Vector3<f64>>, angle: f64) -> Rotation3<f64> {
-    Rotation3::from_axis_angle(axis, angle)
 }
 
 /// `Rz(angle)`.

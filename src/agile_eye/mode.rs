@@ -55,7 +55,7 @@ impl WorkingMode {
 
     /// `eps1 eps2 eps3`: the four assembly modes of one input share it.
     pub fn sign_product(self) -> f64 {
-        if self.minus.count_ones() % 2 == 0 { 1.0 } else { -1.0 }
+        if self.minus.count_ones().is_multiple_of(2) { 1.0 } else { -1.0 }
     }
 
     /// Index in [`WorkingMode::all`].

@@ -71,7 +71,7 @@ pub fn slice_curves(raster: &Raster, sigma: f64, dash: usize) -> Vec<(Singularit
             let mut dashes = Vec::new();
             let mut current: Strip2 = Vec::new();
             for (k, tt) in c.sample(1441).into_iter().enumerate() {
-                let on = (k / dash) % 2 == 0 && tt.theta <= raster.theta_max;
+                let on = (k / dash).is_multiple_of(2) && tt.theta <= raster.theta_max;
                 if on {
                     current.push(to_image(raster, tt.phi, tt.theta));
                 } else if !current.is_empty() {

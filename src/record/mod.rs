@@ -84,20 +84,15 @@ fn log_polar_frame(rec: &RecordingStream, raster: &Raster) -> rerun::RecordingSt
     let rings = geometry::rings(raster, step);
     let spokes = geometry::spokes(raster, 30f64.to_radians());
     let radius = rerun::Radius::new_ui_points(0.6);
-    rec.log_static(
-        "polar/rings",
-        &rerun::LineStrips2D::new(rings.iter().map(|(_, s)| s.clone()))
-            .with_colors([colors::FRAME])
-            .with_radii([radius])
-            .with_draw_order(40.0),
-    )?;
-    rec.log_static(
-        "polar/spokes",
-        &rerun::LineStrips2D::new(spokes.iter().map(|(_, s)| s.clone()))
-            .with_colors([colors::FRAME])
-            .with_radii([radius])
-            .with_draw_order(40.0),
-    )?;
+    for (path, strips) in [("polar/rings", &rings), ("polar/spokes", &spokes)] {
+        rec.log_static(
+            path,
+            &rerun::LineStrips2D::new(strips.iter().map(|(_, s)| s.clone()))
+                .with_colors([colors::FRAME])
+                .with_radii([radius])
+                .with_draw_order(40.0),
+        )?;
+    }
     let mut positions = Vec::new();
     let mut labels = Vec::new();
     // Every other ring is labelled, along the 105 deg azimuth (between spokes).

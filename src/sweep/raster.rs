@@ -61,7 +61,7 @@ impl Raster {
     pub fn pixel_of(&self, phi: f64, theta: f64) -> Option<(usize, usize)> {
         let (u, v) = self.image_coords(phi, theta);
         let p = self.pixels as f64;
-        (u >= 0.0 && v >= 0.0 && u < p && v < p).then(|| (u as usize, v as usize))
+        (u >= 0.0 && v >= 0.0 && u < p && v < p).then_some((u as usize, v as usize))
     }
 
     /// Number of pixels, `P^2`.

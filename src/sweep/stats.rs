@@ -1,6 +1,6 @@
 //! Per-slice statistics of the maps: what the summary JSON and the recording report.
 
-use super::{BoxLocation, Extremum, Pixel, PixelMax, Slice};
+use super::{BoxLocation, Extremum, Pixel, Slice};
 use serde::Serialize;
 
 /// `max`, `mean` and `median` of one map over the valid pixels, degrees.
@@ -143,13 +143,5 @@ impl SliceStats {
             argmax,
             evaluations,
         }
-    }
-}
-
-/// The `PixelMax` of a valid pixel, for callers that index the slice.
-pub fn valid(p: &Pixel) -> Option<&PixelMax> {
-    match p {
-        Pixel::Valid(m) => Some(m),
-        _ => None,
     }
 }
