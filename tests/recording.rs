@@ -16,8 +16,13 @@ fn record(path: &Path) {
     Command::cargo_bin("rotacc").unwrap().args(ARGS).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
 }
 
-/// Every recording-store chunk, decoded. Panics on a decode error or trailing bytes.
+/// Every recording-store chunk, decoded. Panics on a decode error, trailing bytes, or any
+/// warning the decoder logs (it reports those only through `re_log`).
 fn decode(path: &Path) -> (Vec<Chunk>, usize) {
+    use rerun::external::re_log;
+    static LOGGING: std::sync::Once = std::sync::Once::new();
+    LOGGING.call_once(|| re_log::setup_logging_with_filter("warn"));
+    let warnings = re_log::add_log_msg_receiver(re_log::LevelFilter::WARN);
     let bytes = std::fs::read(path).unwrap();
     let mut iter = DecoderApp::decode_eager(bytes.as_slice()).expect("an RRD file");
     let mut chunks = Vec::new();
@@ -36,6 +41,12 @@ fn decode(path: &Path) -> (Vec<Chunk>, usize) {
         }
     }
     assert_eq!(iter.num_bytes_processed(), bytes.len() as u64, "the decoder stopped early (corrupt or truncated file)");
+    let logged: Vec<String> = warnings
+        .try_iter()
+        .filter(|m| m.target.starts_with("re_log_encoding") || m.target.starts_with("re_chunk"))
+        .map(|m| format!("{}: {}", m.target, m.message))
+        .collect();
+    assert!(logged.is_empty(), "the decoder warned: {logged:?}");
     (chunks, blueprint_msgs)
 }
 
@@ -154,4 +165,14 @@ fn equal_parameters_give_equal_recordings() {
     }
     // No wall-clock timeline anywhere.
     assert!(ca.iter().all(|c| c.timelines().keys().all(|t| t.as_str() == "sigma_deg")));
+}
+
+#[test]
+fn the_decode_check_catches_a_truncated_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, cut) = (dir.path().join("r.rrd"), dir.path().join("cut.rrd"));
+    record(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    assert!(std::panic::catch_unwind(|| decode(&cut)).is_err(), "a truncated file passed the decode check");
 }
