@@ -18,6 +18,12 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // Ctrl-C: drop the partial outputs (earlier results are never touched), exit 130.
+    let _ = ctrlc::set_handler(|| {
+        rotacc::run::remove_partial_files();
+        eprintln!("rotacc: interrupted; no output written");
+        std::process::exit(130);
+    });
     let result = match &cli.command {
         Some(Command::Pose(args)) => rotacc::run::pose(args),
         Some(Command::Sweep(args)) => rotacc::run::sweep(args),

@@ -83,8 +83,28 @@ impl Parameters {
     }
 }
 
+/// Temporary files of [`Staged`] writes in progress, removed by [`remove_partial_files`]
+/// when the run is interrupted.
+static PARTIAL_FILES: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes every temporary file of a write in progress (for a Ctrl-C handler: the targets
+/// are untouched, and no partial file is left behind).
+pub fn remove_partial_files() {
+    if let Ok(files) = PARTIAL_FILES.lock() {
+        for f in files.iter() {
+            let _ = std::fs::remove_file(f);
+        }
+    }
+}
+
+fn forget_partial_file(path: &Path) {
+    if let Ok(mut files) = PARTIAL_FILES.lock() {
+        files.retain(|f| f != path);
+    }
+}
+
 /// A file written under a temporary name beside its target, renamed on [`Staged::commit`];
-/// removed if dropped uncommitted.
+/// removed if dropped uncommitted or if the run is interrupted.
 pub struct Staged {
     target: PathBuf,
     temp: PathBuf,
@@ -103,6 +123,9 @@ impl Staged {
         }
         let name = target.file_name().context("output path has no file name")?.to_string_lossy();
         let temp = dir.join(format!(".{name}.partial-{}", std::process::id()));
+        if let Ok(mut files) = PARTIAL_FILES.lock() {
+            files.push(temp.clone());
+        }
         Ok(Staged { target: target.to_path_buf(), temp, committed: false })
     }
 
@@ -115,6 +138,7 @@ impl Staged {
     pub fn commit(mut self) -> Result<()> {
         std::fs::rename(&self.temp, &self.target)
             .with_context(|| format!("cannot move {} to {}", self.temp.display(), self.target.display()))?;
+        forget_partial_file(&self.temp);
         self.committed = true;
         Ok(())
     }
@@ -124,6 +148,7 @@ impl Drop for Staged {
     fn drop(&mut self) {
         if !self.committed {
             let _ = std::fs::remove_file(&self.temp);
+            forget_partial_file(&self.temp);
         }
     }
 }
