@@ -114,13 +114,7 @@ pub struct Staged {
 impl Staged {
     /// Plans a write of `target`; checks that its directory exists.
     pub fn new(target: &Path) -> Result<Self> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        if !dir.is_dir() {
-            anyhow::bail!("cannot write {}: directory {} does not exist", target.display(), dir.display());
-        }
+        let dir = target_dir(target)?;
         let name = target.file_name().context("output path has no file name")?.to_string_lossy();
         let temp = dir.join(format!(".{name}.partial-{}", std::process::id()));
         if let Ok(mut files) = PARTIAL_FILES.lock() {
@@ -151,6 +145,18 @@ impl Drop for Staged {
             forget_partial_file(&self.temp);
         }
     }
+}
+
+/// The directory `target` will be written in, which must exist.
+fn target_dir(target: &Path) -> Result<PathBuf> {
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        anyhow::bail!("cannot write {}: directory {} does not exist", target.display(), dir.display());
+    }
+    Ok(dir)
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -283,8 +289,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         amplification_max: args.color_max.map_or(6.0, |c| c / args.eps),
     };
     // Nothing is created before the summary's directory is known to exist.
-    let summary_target = args.summary.as_deref().map(Staged::new).transpose()?;
-    drop(summary_target);
+    if let Some(path) = &args.summary {
+        target_dir(path)?;
+    }
     let recording = open_recording(args, &params)?;
     if let Some(r) = &recording {
         send_properties(&r.rec, &params)?;

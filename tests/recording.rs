@@ -16,6 +16,15 @@ fn record(path: &Path) {
     Command::cargo_bin("rotacc").unwrap().args(ARGS).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
 }
 
+/// Records into a fresh temporary directory (kept alive by the returned handle) and decodes.
+fn recorded() -> (tempfile::TempDir, std::path::PathBuf, Vec<Chunk>, usize) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.rrd");
+    record(&path);
+    let (chunks, blueprint_msgs) = decode(&path);
+    (dir, path, chunks, blueprint_msgs)
+}
+
 /// Every recording-store chunk, decoded. Panics on a decode error, trailing bytes, or any
 /// warning the decoder logs (it reports those only through `re_log`).
 fn decode(path: &Path) -> (Vec<Chunk>, usize) {
@@ -107,20 +116,14 @@ fn dump(chunks: &[Chunk]) -> String {
 
 #[test]
 fn recording_snapshot() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("r.rrd");
-    record(&path);
-    let (chunks, blueprint_msgs) = decode(&path);
+    let (_dir, _, chunks, blueprint_msgs) = recorded();
     assert!(blueprint_msgs > 0, "the recording carries its blueprint");
     insta::assert_snapshot!(dump(&chunks));
 }
 
 #[test]
 fn map_values_equal_the_engine_output() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("r.rrd");
-    record(&path);
-    let (chunks, _) = decode(&path);
+    let (_dir, _, chunks, _) = recorded();
     let params = SweepParams {
         sigmas_deg: vec![0.0, 120.0],
         raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
@@ -169,9 +172,8 @@ fn equal_parameters_give_equal_recordings() {
 
 #[test]
 fn the_decode_check_catches_a_truncated_recording() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, cut) = (dir.path().join("r.rrd"), dir.path().join("cut.rrd"));
-    record(&path);
+    let (dir, path, _, _) = recorded();
+    let cut = dir.path().join("cut.rrd");
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
     assert!(std::panic::catch_unwind(|| decode(&cut)).is_err(), "a truncated file passed the decode check");

@@ -104,15 +104,17 @@ fn log_polar_frame(rec: &RecordingStream, raster: &Raster) -> rerun::RecordingSt
         positions.push(geometry::label_at(raster, *phi, raster.theta_max * 0.93));
         labels.push(format!("φ {:.0}°", phi.to_degrees()));
     }
-    rec.log_static(
-        "polar/labels",
-        &rerun::Points2D::new(positions)
-            .with_labels(labels)
-            .with_show_labels(true)
-            .with_radii([rerun::Radius::new_ui_points(0.5)])
-            .with_colors([colors::FRAME])
-            .with_draw_order(41.0),
-    )
+    rec.log_static("polar/labels", &text_labels(positions, labels, colors::FRAME, 41.0))
+}
+
+/// Labels alone: points too small to see, with their text shown.
+fn text_labels(positions: Vec<[f32; 2]>, labels: Vec<String>, color: [u8; 4], draw_order: f32) -> rerun::Points2D {
+    rerun::Points2D::new(positions)
+        .with_labels(labels)
+        .with_show_labels(true)
+        .with_radii([rerun::Radius::new_ui_points(0.5)])
+        .with_colors([color])
+        .with_draw_order(draw_order)
 }
 
 fn log_legend(rec: &RecordingStream, layout: &Layout) -> rerun::RecordingStreamResult<()> {
@@ -138,15 +140,7 @@ fn log_legend(rec: &RecordingStream, layout: &Layout) -> rerun::RecordingStreamR
     let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [left + (right - left) * *t as f32, y0 + h * 2.2]).collect();
     let mut labels: Vec<String> = ticks.iter().map(|t| format!("{:.3}°", max * t)).collect();
     labels[4] = format!("≥{:.3}°", max);
-    rec.log_static(
-        "legend/labels",
-        &rerun::Points2D::new(positions)
-            .with_labels(labels)
-            .with_show_labels(true)
-            .with_radii([rerun::Radius::new_ui_points(0.5)])
-            .with_colors([[255u8, 255, 255]])
-            .with_draw_order(46.0),
-    )
+    rec.log_static("legend/labels", &text_labels(positions, labels, [255, 255, 255, 255], 46.0))
 }
 
 fn log_argmax_classes(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
