@@ -35,6 +35,8 @@ pub enum MethodArg {
     Grid,
     /// The 8 corners of the box only.
     Corners,
+    /// Proven maxima: attained lower and proven upper bounds within --tol (see README).
+    Certified,
 }
 
 #[derive(Clone, Debug, Args)]
@@ -57,6 +59,9 @@ pub struct SweepArgs {
     /// Maximisation method.
     #[arg(long, value_enum, default_value_t = MethodArg::Grid)]
     pub method: MethodArg,
+    /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
+    #[arg(long, default_value_t = 1e-4, value_parser = parse_tol)]
+    pub tol: f64,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++).
     #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
     pub mode: WorkingMode,
@@ -185,6 +190,11 @@ fn parse_pixels(s: &str) -> Result<usize, String> {
 fn parse_eps(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "eps")?;
     if x > 0.0 && x <= 10.0 { Ok(x) } else { Err(format!("eps must be in (0, 10] degrees, got {x}")) }
+}
+
+fn parse_tol(s: &str) -> Result<f64, String> {
+    let x = parse_number(s, "tol")?;
+    if (1e-12..=1.0).contains(&x) { Ok(x) } else { Err(format!("tol must be in [1e-12, 1], got {x}")) }
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

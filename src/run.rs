@@ -5,7 +5,7 @@
 use crate::cli::{MethodArg, PoseArgs, SweepArgs};
 use crate::pose::PoseReport;
 use crate::record::{self, Layout};
-use crate::sweep::{Corners, Grid, Maximizer, Raster, SliceStats, SweepParams, sweep_slice};
+use crate::sweep::{Certified, Corners, Grid, Maximizer, Raster, SliceStats, SweepParams, sweep_slice};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
@@ -23,6 +23,8 @@ pub struct Parameters {
     pub method: &'static str,
     /// Grid samples per joint (`grid` only).
     pub samples: Option<usize>,
+    /// Relative tolerance (`certified` only).
+    pub tol: Option<f64>,
     pub mode: String,
     pub threads: usize,
 }
@@ -53,8 +55,10 @@ impl Parameters {
             method: match args.method {
                 MethodArg::Grid => "grid",
                 MethodArg::Corners => "corners",
+                MethodArg::Certified => "certified",
             },
             samples: (args.method == MethodArg::Grid).then_some(args.samples),
+            tol: (args.method == MethodArg::Certified).then_some(args.tol),
             mode: args.mode.to_string(),
             threads,
         }
@@ -74,8 +78,8 @@ impl Parameters {
     /// do not depend on it).
     pub fn recording_id(&self) -> String {
         let key = format!(
-            "{:?}|{}|{}|{}|{}|{:?}|{}",
-            self.sigma_deg, self.theta_max_deg, self.pixels, self.eps_deg, self.method, self.samples, self.mode
+            "{:?}|{}|{}|{}|{}|{:?}|{}|{:?}",
+            self.sigma_deg, self.theta_max_deg, self.pixels, self.eps_deg, self.method, self.samples, self.mode, self.tol
         );
         // FNV-1a, 64 bits: stable across platforms and Rust versions.
         let hash = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
@@ -171,6 +175,7 @@ fn make_method(args: &SweepArgs) -> Box<dyn Maximizer> {
     match args.method {
         MethodArg::Grid => Box::new(Grid { samples: args.samples }),
         MethodArg::Corners => Box::new(Corners),
+        MethodArg::Certified => Box::new(Certified { tol: args.tol, ..Certified::default() }),
     }
 }
 

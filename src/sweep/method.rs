@@ -56,14 +56,14 @@ pub struct Nominal {
     /// Working-mode signs `eps_i`.
     pub signs: [f64; 3],
     /// Nominal platform axes `v_i` (base frame).
-    v0: [Vector3<f64>; 3],
+    pub(crate) v0: [Vector3<f64>; 3],
     /// `d0 x v0_i`, so that the twist `(sum_i v0_i x v_i) . d0 = sum_i v_i . (d0 x v0_i)`.
-    g: [Vector3<f64>; 3],
+    pub(crate) g: [Vector3<f64>; 3],
     /// Nominal axis of symmetry in the base frame, `d0 = R0 a`.
-    d0: Vector3<f64>,
+    pub(crate) d0: Vector3<f64>,
     /// The axis of symmetry in the platform frame, reordered to the platform axes:
     /// `R a = a_x v3 + a_y v1 + a_z v2`.
-    a: [f64; 3],
+    pub(crate) a: [f64; 3],
 }
 
 /// A perturbed pose the sweep must not give a number for: the direct kinematics
@@ -122,6 +122,16 @@ pub struct Extremum {
     pub offsets: [f64; 3],
     /// Where in the box that is.
     pub location: BoxLocation,
+    /// A proven upper bound of the maximum over the box, radians; NaN for methods that
+    /// only sample the box.
+    pub upper: f64,
+}
+
+impl Extremum {
+    /// `(upper - value) / value`, the relative gap; NaN without an upper bound.
+    pub fn relative_gap(&self) -> f64 {
+        (self.upper - self.value) / self.value
+    }
 }
 
 /// The maxima of alpha and beta over the box of one pixel.
@@ -133,6 +143,9 @@ pub struct PixelMax {
     pub beta: Extremum,
     /// Direct-kinematics evaluations spent.
     pub evaluations: u64,
+    /// For certifying methods: whether both gaps were closed to the tolerance. `None` for
+    /// methods that only sample the box.
+    pub certified: Option<bool>,
 }
 
 /// A way of maximising alpha and beta over the joint-error box of a nominal pose.
@@ -177,9 +190,15 @@ impl Best {
                 value: 2.0 * t2.sqrt().atan(),
                 offsets: at.map(&offset),
                 location: BoxLocation::from_ends(ends),
+                upper: f64::NAN,
             }
         };
-        PixelMax { alpha: extremum(self.a2, self.at_a), beta: extremum(self.b2, self.at_b), evaluations }
+        PixelMax {
+            alpha: extremum(self.a2, self.at_a),
+            beta: extremum(self.b2, self.at_b),
+            evaluations,
+            certified: None,
+        }
     }
 }
 

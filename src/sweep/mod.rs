@@ -5,10 +5,12 @@
 //! summarises it. Parallel over pixels (rayon); each pixel is computed alone and in a fixed
 //! order, so results are bitwise identical for any thread count.
 
+pub mod certified;
 pub mod method;
 pub mod raster;
 pub mod stats;
 
+pub use certified::Certified;
 pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, PixelMax};
 pub use raster::Raster;
 pub use stats::SliceStats;

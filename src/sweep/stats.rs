@@ -93,6 +93,13 @@ pub struct SliceStats {
     pub argmax: ByMeasure<LocationCounts>,
     /// Direct-kinematics evaluations spent on the slice.
     pub evaluations: u64,
+    /// Certifying methods only: valid pixels whose gap could not be closed to the tolerance
+    /// within the budget (their maps hold the attained lower bound).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertified: Option<usize>,
+    /// Certifying methods only: the relative gaps `(upper - lower) / lower` over the valid pixels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap: Option<ByMeasure<Distribution>>,
 }
 
 impl SliceStats {
@@ -103,6 +110,8 @@ impl SliceStats {
         let (mut alphas, mut betas) = (Vec::new(), Vec::new());
         let mut worst: ByMeasure<Option<(usize, Extremum)>> = ByMeasure { alpha: None, beta: None };
         let mut evaluations = 0;
+        let mut uncertified: Option<usize> = None;
+        let (mut gaps_a, mut gaps_b) = (Vec::new(), Vec::new());
         for (index, p) in slice.pixels.iter().enumerate() {
             match p {
                 Pixel::Outside => counts.outside += 1,
@@ -110,6 +119,11 @@ impl SliceStats {
                 Pixel::Valid(m) => {
                     counts.valid += 1;
                     evaluations += m.evaluations;
+                    if let Some(certified) = m.certified {
+                        *uncertified.get_or_insert(0) += usize::from(!certified);
+                        gaps_a.push(m.alpha.relative_gap());
+                        gaps_b.push(m.beta.relative_gap());
+                    }
                     argmax.alpha.add(m.alpha.location);
                     argmax.beta.add(m.beta.location);
                     alphas.push(m.alpha.value.to_degrees());
@@ -142,6 +156,8 @@ impl SliceStats {
             pixels: counts,
             argmax,
             evaluations,
+            gap: uncertified.map(|_| ByMeasure { alpha: Distribution::of(&mut gaps_a), beta: Distribution::of(&mut gaps_b) }),
+            uncertified,
         }
     }
 }
