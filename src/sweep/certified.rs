@@ -448,7 +448,7 @@ impl Maximizer for Certified {
             value: s.best.lower_rad,
             offsets: s.best.lower_at,
             location: location(&s.best.lower_at, n.eps),
-            upper: upper.max(s.best.lower_rad),
+            upper: Some(upper.max(s.best.lower_rad)),
         };
         Ok(PixelMax {
             alpha: extremum(&a, alpha_upper),

@@ -122,15 +122,15 @@ pub struct Extremum {
     pub offsets: [f64; 3],
     /// Where in the box that is.
     pub location: BoxLocation,
-    /// A proven upper bound of the maximum over the box, radians; NaN for methods that
+    /// A proven upper bound of the maximum over the box, radians; `None` for methods that
     /// only sample the box.
-    pub upper: f64,
+    pub upper: Option<f64>,
 }
 
 impl Extremum {
-    /// `(upper - value) / value`, the relative gap; NaN without an upper bound.
-    pub fn relative_gap(&self) -> f64 {
-        (self.upper - self.value) / self.value
+    /// `(upper - value) / value`, the relative gap, for methods with an upper bound.
+    pub fn relative_gap(&self) -> Option<f64> {
+        self.upper.map(|u| (u - self.value) / self.value)
     }
 }
 
@@ -190,7 +190,7 @@ impl Best {
                 value: 2.0 * t2.sqrt().atan(),
                 offsets: at.map(&offset),
                 location: BoxLocation::from_ends(ends),
-                upper: f64::NAN,
+                upper: None,
             }
         };
         PixelMax {

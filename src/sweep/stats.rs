@@ -121,8 +121,8 @@ impl SliceStats {
                     evaluations += m.evaluations;
                     if let Some(certified) = m.certified {
                         *uncertified.get_or_insert(0) += usize::from(!certified);
-                        gaps_a.push(m.alpha.relative_gap());
-                        gaps_b.push(m.beta.relative_gap());
+                        gaps_a.extend(m.alpha.relative_gap());
+                        gaps_b.extend(m.beta.relative_gap());
                     }
                     argmax.alpha.add(m.alpha.location);
                     argmax.beta.add(m.beta.location);
