@@ -1,0 +1,105 @@
+//! The certified method's bars: never below the grid, and an upper bound that dense
+//! sampling of the box never beats, including next to singularities.
+
+mod common;
+
+use rand::Rng;
+use rotacc::agile_eye::WorkingMode;
+use rotacc::sweep::{Certified, Grid, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice};
+
+fn params(pixels: usize, eps_deg: f64) -> SweepParams {
+    SweepParams {
+        sigmas_deg: vec![],
+        raster: Raster { pixels, theta_max: 90f64.to_radians() },
+        eps: eps_deg.to_radians(),
+        mode: WorkingMode::HOME,
+    }
+}
+
+fn valid(s: &Slice) -> Vec<(usize, PixelMax)> {
+    s.pixels.iter().enumerate().filter_map(|(i, p)| if let Pixel::Valid(m) = p { Some((i, *m)) } else { None }).collect()
+}
+
+#[test]
+fn certified_is_never_below_the_grid() {
+    let mut certified_pixels = 0;
+    for (eps_deg, sigma_deg) in [(0.01, 0.0), (0.01, 120.0), (0.01, 60.0), (0.5, 30.0)] {
+        let p = params(21, eps_deg);
+        let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
+        for n in [5, 11, 21] {
+            let grid = sweep_slice(&p, sigma_deg, &Grid { samples: n }, &|_| {});
+            for (i, c) in valid(&cert) {
+                let Pixel::Valid(g) = grid.pixels[i] else { continue };
+                for (ce, ge) in [(c.alpha, g.alpha), (c.beta, g.beta)] {
+                    let upper = ce.upper.unwrap();
+                    assert!(upper >= ge.value * (1.0 - 1e-12), "pixel {i}: upper {upper:e} below grid {:e}", ge.value);
+                    if c.certified == Some(true) {
+                        assert!(upper >= ce.value);
+                        assert!(upper - ce.value <= 1e-4 * ce.value * (1.0 + 1e-9), "gap above tol at {i}");
+                        assert!(
+                            ce.value >= ge.value * (1.0 - 1e-12),
+                            "eps {eps_deg} sigma {sigma_deg} N {n} pixel {i}: lower {:e} below grid {:e}",
+                            ce.value,
+                            ge.value
+                        );
+                    }
+                }
+            }
+        }
+        certified_pixels += valid(&cert).iter().filter(|(_, m)| m.certified == Some(true)).count();
+    }
+    assert!(certified_pixels > 1000, "only {certified_pixels} certified pixels");
+}
+
+#[test]
+fn dense_sampling_never_beats_the_upper_bound() {
+    let mut rng = common::rng(40);
+    let p = params(41, 0.01);
+    let mut checked = 0;
+    // sigma = 0 has its singular crosses inside the disc: pixels next to them are included.
+    for sigma_deg in [0.0, 90.0] {
+        let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
+        for (i, m) in valid(&cert).into_iter().step_by(23) {
+            if m.certified != Some(true) {
+                continue;
+            }
+            let tt = cert.tt_at(i).unwrap();
+            let n = nominal_at(tt, p.eps, p.mode).unwrap();
+            let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
+            let mut check = |dq: [f64; 3]| {
+                let (a, b) = n.error_at(&dq).unwrap();
+                assert!(a <= ua * (1.0 + 1e-12), "alpha {a:e} above its bound {ua:e} at {dq:?}");
+                assert!(b <= ub * (1.0 + 1e-12), "beta {b:e} above its bound {ub:e} at {dq:?}");
+            };
+            for _ in 0..2000 {
+                check([0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps)));
+            }
+            let k = 9;
+            for a in 0..k {
+                for b in 0..k {
+                    for c in 0..k {
+                        check([a, b, c].map(|x| Grid::offset(p.eps, x, k)));
+                    }
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "only {checked} pixels checked");
+}
+
+#[test]
+fn near_singularities_pixels_are_flagged_not_certified() {
+    // At sigma = 120 deg the slice contains the C- curves: some pixels cannot be certified.
+    let p = params(61, 0.01);
+    let cert = sweep_slice(&p, 120.0, &Certified::default(), &|_| {});
+    let stats = cert.stats();
+    let uncertified = stats.uncertified.unwrap();
+    assert!(uncertified > 0 && uncertified < stats.pixels.valid / 2, "{uncertified} of {}", stats.pixels.valid);
+    for (_, m) in valid(&cert) {
+        if m.certified == Some(false) {
+            // An uncertified pixel still reports a value attained in the box and a larger bound.
+            assert!(m.alpha.upper.unwrap() >= m.alpha.value && m.beta.upper.unwrap() >= m.beta.value);
+        }
+    }
+}
