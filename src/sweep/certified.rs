@@ -1,37 +1,37 @@
 //! The certified method: the largest alpha and beta over the joint-error box, with a proven
 //! upper bound beside the attained lower bound.
 //!
-//! For a box of half-width `r` around joint offsets `c`, with `Delta = delta - c`:
+//! A region is a box of joint offsets with center `c` and per-axis half-widths `r_j`
+//! (zero on a face), `Delta = delta - c`.
 //!
-//! 1. **Enclosures of the kinematics on the box.** At `c`, `A` and `J = A^-1 B` are computed
-//!    exactly. With `a0 = |A(c)^-1|_F`, every configuration of the box (on the branch of the
-//!    DK continuous from `c`) satisfies `|A^-1| <= a = a0 / (1 - a0 sqrt3 (r + Psi))`, where
-//!    `Psi = 2 a0 sqrt3 r` bounds the rotation away from `R(c)`: along any segment from `c`
-//!    the rotation moves at most `a sqrt3 r < Psi`, so it never reaches `Psi` (a
-//!    continuation argument). The same argument keeps every `B_ii` away from zero, so the
-//!    box holds no singularity and the sign-matched closed-form DK is that branch. Then
-//!    `|omega_k| <= m = a`, `|d omega_j / d delta_k| <= h = a (1 + 2m + sqrt3 m^2)`, and the
-//!    second derivatives of the camera axis `d1` and of the twist angle `tau` are bounded by
-//!    `Hd = h + m^2` and `Ht = 2 |N'| / Q + 2 |N| |Q'| / Q^2` (see [`analyse`]), where
-//!    `tau' = 2 N / Q` and `Q = cos^2(alpha/2) >= cos^2(theta/2)`, `theta` the largest
-//!    rotation from the nominal.
-//! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`)
-//!    and `tau` are their first-order Taylor models plus `Hd (3r)^2 / 2` (resp. `Ht`); the
-//!    model's maximum over the box is at a vertex, which gives the upper bound.
-//! 3. **Exactness by monotonicity.** Where each `d tau / d delta_j` keeps its sign over the
-//!    box, `tau` is monotone along every axis and its extremes are at two opposite vertices:
-//!    the maximum is then attained, and exact. For alpha, a corner cube at the best vertex on
-//!    which `|P d1|` is monotone along every axis, and the three slabs that make up the rest
-//!    of the box all below the vertex value, give the same.
-//! 4. **Branch and bound.** Otherwise the box is bisected along all three axes, best upper
+//! 1. **Enclosures of the kinematics on a region.** At `c`, `A` and `J = A^-1 B` are
+//!    computed exactly. With `a0 >= |A(c)^-1|_2`, every configuration of the region (on the
+//!    branch of the DK continuous from `c`) has `|A^-1| <= a = a0 / (1 - a0 (|r| + sqrt3 Psi))`,
+//!    where `Psi = 2 a0 |r|` bounds the rotation away from `R(c)`: along any segment from `c`
+//!    the rotation moves at most `a |r| < Psi`, so it never reaches `Psi` (a continuation
+//!    argument). The same argument keeps every `B_ii` away from zero, so the region holds no
+//!    singularity and the sign-matched closed-form DK is that branch. Then `|omega_k| <= m = a`,
+//!    `|d omega_j / d delta_k| <= h = a (1 + 2m + sqrt3 m^2)`, and the second derivatives of
+//!    the camera axis `d1` and of the twist angle `tau` (`beta = |tau|`) are bounded by
+//!    `Hd = h + m^2` and `Ht` (see [`enclose`]).
+//! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
+//!    `tau` equal their first-order Taylor models up to `Hd (sum r)^2 / 2` (resp. `Ht`); the
+//!    model's maximum over the region is at a vertex, which gives the upper bound.
+//! 3. **Exactness by monotonicity.** Where `d tau / d delta_j` keeps its sign over the region,
+//!    the maximum of `tau` lies on the face where `delta_j` is at that end: the axis is fixed
+//!    and the problem loses a dimension; with every axis fixed the maximum is attained at a
+//!    vertex, exactly. For alpha, corner cubes at the best vertex (and, around the nominal,
+//!    the opposite one, which ties to first order) on which `|P d1|` is monotone along every
+//!    axis, and boxes covering the rest of the region all below the vertex value, give the same.
+//! 4. **Branch and bound.** Otherwise the region is bisected along its free axes, best upper
 //!    bound first, until `upper - lower <= tol * lower` or the budget runs out.
 //!
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
 use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax};
-use crate::agile_eye::dk::solve_platform_axes;
 use crate::agile_eye::{base_axis, intermediate_axis};
+use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
 use std::f64::consts::FRAC_PI_2;
@@ -45,13 +45,31 @@ const MARGIN: f64 = 1e-9;
 pub struct Certified {
     /// Relative gap `(upper - lower) / lower` to reach.
     pub tol: f64,
-    /// Largest number of boxes analysed per measure and pixel.
+    /// Largest number of regions analysed per measure and pixel.
     pub budget: usize,
 }
 
 impl Default for Certified {
     fn default() -> Self {
-        Certified { tol: 1e-4, budget: 512 }
+        Certified { tol: 1e-4, budget: 256 }
+    }
+}
+
+/// Per-pixel state of the search: the count of direct-kinematics solves.
+struct Trig {
+    q0: [f64; 3],
+    solves: std::cell::Cell<u64>,
+}
+
+impl Trig {
+    fn new(n: &Nominal) -> Self {
+        Trig { q0: n.q0, solves: std::cell::Cell::new(0) }
+    }
+
+    /// `w_i(q0_i + offset_i)`, computed exactly as the grid computes them, so that at a
+    /// common sample both methods give the same bits.
+    fn axes(&self, offsets: &[f64; 3]) -> [Vector3<f64>; 3] {
+        [0, 1, 2].map(|i| intermediate_axis(i, self.q0[i] + offsets[i]))
     }
 }
 
@@ -60,20 +78,35 @@ struct Config {
     offsets: [f64; 3],
     w: [Vector3<f64>; 3],
     v: [Vector3<f64>; 3],
-    /// `|d0 x d1| = sin alpha`.
+    /// `|d0 x d1|^2`, `|d0 x d1| = sin alpha` and `1 + d0 . d1`.
+    sin2: f64,
     sin_alpha: f64,
-    /// Exact alpha.
-    alpha: f64,
-    /// Signed twist about the axis, `beta = |tau|`.
-    tau: f64,
-    /// Scaled quaternion of `R0^T R` in the base frame: `(1 + tr, sum v0_i x v_i)`.
+    cos1: f64,
+    /// Scaled quaternion of `R0^T R` in the base frame: `(1 + tr, sum v0_i x v_i)`, and its
+    /// scaled twist `t = qv . d0`.
     qw: f64,
     qv: Vector3<f64>,
+    t: f64,
     d1: Vector3<f64>,
 }
 
-fn config(n: &Nominal, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    let w = [0, 1, 2].map(|i| intermediate_axis(i, n.q0[i] + offsets[i]));
+impl Config {
+    /// `2 atan(tan(alpha/2))`, through the same operations as the grid.
+    fn alpha(&self) -> f64 {
+        let t2 = self.sin2 / (self.cos1 * self.cos1);
+        2.0 * t2.sqrt().atan()
+    }
+
+    /// The signed twist about the axis, `beta = |tau|` (magnitude as the grid computes it).
+    fn tau(&self) -> f64 {
+        let t2 = self.t * self.t / (self.qw * self.qw);
+        (2.0 * t2.sqrt().atan()).copysign(self.t)
+    }
+}
+
+fn config(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
+    let w = trig.axes(&offsets);
+    trig.solves.set(trig.solves.get() + 1);
     let (v, _) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
     let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
     if !(qw >= 1.0) {
@@ -82,35 +115,15 @@ fn config(n: &Nominal, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
     let qv = n.v0[0].cross(&v[0]) + n.v0[1].cross(&v[1]) + n.v0[2].cross(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
-    let cross = n.d0.cross(&d1);
-    let sin_alpha = cross.norm();
-    let alpha = 2.0 * sin_alpha.atan2(1.0 + n.d0.dot(&d1));
-    Ok(Config { offsets, w, v, sin_alpha, alpha, tau: 2.0 * t.atan2(qw), qw, qv, d1 })
+    let sin2 = n.d0.cross(&d1).norm_squared();
+    Ok(Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, qv, t, d1 })
 }
 
-/// The bounds of one box for one measure.
-#[derive(Clone, Copy, Debug)]
-struct Bound {
-    /// Proven upper bound of the measure (sin alpha, or |tau|) on the box.
-    upper: f64,
-    /// The measure at `lower_at`, a point of the box.
-    lower: f64,
-    lower_at: [f64; 3],
-    /// The exact value in radians at `lower_at` (alpha, or |tau|).
-    lower_rad: f64,
-    /// `upper == lower`: the maximum over the box is attained at `lower_at`.
-    exact: bool,
-}
-
-/// Both measures' bounds on one box.
-struct BoxBounds {
-    alpha: Bound,
-    beta: Bound,
-    evaluations: u64,
-}
-
-fn vertex(c: &[f64; 3], r: f64, s: [f64; 3]) -> [f64; 3] {
-    [c[0] + s[0] * r, c[1] + s[1] * r, c[2] + s[2] * r]
+/// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Region {
+    c: [f64; 3],
+    r: [f64; 3],
 }
 
 const SIGNS: [[f64; 3]; 8] = [
@@ -124,12 +137,50 @@ const SIGNS: [[f64; 3]; 8] = [
     [1.0, 1.0, 1.0],
 ];
 
-/// Analyses the box of half-width `r` around `c`. `Err` where the enclosures fail (the box
-/// is too close to a singularity to be bounded at this size) or a DK is degenerate.
-fn analyse(n: &Nominal, c: [f64; 3], r: f64) -> Result<BoxBounds, LeftAssemblyMode> {
-    let cc = config(n, c)?;
-    let mut evaluations = 1;
-    // A and B at the center.
+impl Region {
+    fn vertex(&self, s: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|j| self.c[j] + s[j] * self.r[j])
+    }
+
+    fn sum_r(&self) -> f64 {
+        self.r.iter().sum()
+    }
+
+    fn norm_r(&self) -> f64 {
+        self.r.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
+    /// Halves along every free axis.
+    fn split(&self) -> Vec<Region> {
+        let free: Vec<usize> = (0..3).filter(|&j| self.r[j] > 0.0).collect();
+        (0..1usize << free.len())
+            .map(|bits| {
+                let mut child = *self;
+                for (b, &j) in free.iter().enumerate() {
+                    let s = if bits >> b & 1 == 1 { 1.0 } else { -1.0 };
+                    child.r[j] = self.r[j] / 2.0;
+                    child.c[j] = self.c[j] + s * child.r[j];
+                }
+                child
+            })
+            .collect()
+    }
+}
+
+/// The kinematics on a region: the center's configuration and Jacobian, and the bounds.
+struct Enclosure {
+    center: Config,
+    /// `omega_j = J e_j` at the center.
+    omega: [Vector3<f64>; 3],
+    /// Bounds of the second derivatives of `d1` and of `tau` on the region.
+    hd: f64,
+    ht: f64,
+}
+
+/// The enclosure of a region; `Err` where it fails (too close to a singularity at this size)
+/// or the DK is degenerate.
+fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
+    let cc = config(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
     let inv = a_mat.try_inverse().ok_or(LeftAssemblyMode)?;
@@ -137,18 +188,22 @@ fn analyse(n: &Nominal, c: [f64; 3], r: f64) -> Result<BoxBounds, LeftAssemblyMo
     let col_sum = (0..3).map(|j| inv.column(j).abs().sum()).fold(0.0, f64::max);
     let row_sum = (0..3).map(|i| inv.row(i).abs().sum()).fold(0.0, f64::max);
     let a0 = inv.norm().min((col_sum * row_sum).sqrt());
-    let psi = 2.0 * a0 * SQRT3 * r;
-    let denom = 1.0 - a0 * SQRT3 * (r + psi);
+    let rn = region.norm_r();
+    let psi = 2.0 * a0 * rn;
+    // |A(delta) - A(c)|_F <= sqrt(sum (r_i + Psi)^2) <= |r| + sqrt3 Psi.
+    let denom = 1.0 - a0 * (rn + SQRT3 * psi);
     if !(denom > 0.0) {
         return Err(LeftAssemblyMode);
     }
     let a = a0 / denom * (1.0 + MARGIN);
-    if !(a * SQRT3 * r < psi * (1.0 - MARGIN)) || b.iter().any(|bi| !(bi.abs() > (r + psi) * (1.0 + MARGIN))) {
+    if !(a * rn < psi * (1.0 - MARGIN) || rn == 0.0) {
         return Err(LeftAssemblyMode);
     }
-    // Largest rotation from the nominal on the box: that of the center plus psi.
-    let theta_c = 2.0 * cc.qv.norm().atan2(cc.qw);
-    let theta_max = theta_c + psi;
+    if (0..3).any(|i| !(b[i].abs() > (region.r[i] + psi) * (1.0 + MARGIN))) {
+        return Err(LeftAssemblyMode);
+    }
+    // Largest rotation from the nominal on the region: that of the center plus Psi.
+    let theta_max = 2.0 * cc.qv.norm().atan2(cc.qw) + psi;
     if !(theta_max < FRAC_PI_2) {
         return Err(LeftAssemblyMode);
     }
@@ -165,70 +220,72 @@ fn analyse(n: &Nominal, c: [f64; 3], r: f64) -> Result<BoxBounds, LeftAssemblyMo
     let dn_max = 0.5 * (hd * (1.0 + vm + vm * vm) + m * m * (vm + 0.5 * vm * vm + 0.5 * (1.0 + vm) + vm * (1.0 + vm)));
     let dq_max = m * vm * (2.0 + vm);
     let ht = 2.0 * dn_max / q_min + 2.0 * n_max * dq_max / (q_min * q_min);
-    // omega_j = A^-1 e_j B_jj.
-    let omega: [Vector3<f64>; 3] = [0, 1, 2].map(|j| inv.column(j) * b[j]);
-
-    let alpha = alpha_bound(n, &cc, &omega, c, r, hd, &mut evaluations)?;
-    let beta = beta_bound(n, &cc, &omega, c, r, ht, &mut evaluations)?;
-    Ok(BoxBounds { alpha, beta, evaluations })
+    let omega = [0, 1, 2].map(|j| inv.column(j) * b[j]);
+    Ok(Enclosure { center: cc, omega, hd, ht })
 }
 
-fn alpha_bound(
-    n: &Nominal,
-    cc: &Config,
-    omega: &[Vector3<f64>; 3],
-    c: [f64; 3],
-    r: f64,
-    hd: f64,
-    evaluations: &mut u64,
-) -> Result<Bound, LeftAssemblyMode> {
+/// What one analysis of a region gives for one measure.
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    /// Proven upper bound on the region, in the measure's own units.
+    upper: f64,
+    /// The measure at `at`, a point of the region, and that point.
+    lower: f64,
+    at: [f64; 3],
+    /// The maximum over the region is `lower`, attained.
+    exact: bool,
+    /// A smaller region known to hold the maximum (faces fixed by monotonicity).
+    reduced: Region,
+}
+
+/// `sin alpha` on a region.
+fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
     let project = |x: Vector3<f64>| x - d0 * d0.dot(&x);
-    let xc = project(cc.d1);
-    let mm: [Vector3<f64>; 3] = omega.map(|w| project(w.cross(&cc.d1)));
-    let rem = 4.5 * hd * r * r;
+    let xc = project(e.center.d1);
+    let mm: [Vector3<f64>; 3] = e.omega.map(|w| project(w.cross(&e.center.d1)));
+    let r = region.r;
+    let sr = region.sum_r();
+    let rem = 0.5 * e.hd * sr * sr;
     let lin = |d: [f64; 3]| (xc + mm[0] * d[0] + mm[1] * d[1] + mm[2] * d[2]).norm();
     let (mut best, mut best_s) = (-1.0, SIGNS[0]);
     for s in SIGNS {
-        let value = lin([s[0] * r, s[1] * r, s[2] * r]);
+        let value = lin([s[0] * r[0], s[1] * r[1], s[2] * r[2]]);
         if value > best {
             best = value;
             best_s = s;
         }
     }
-    let upper_lin = best + rem;
-    let at = vertex(&c, r, best_s);
-    let vc = config(n, at)?;
-    *evaluations += 1;
-    let mut bound = Bound { upper: upper_lin, lower: vc.sin_alpha, lower_at: at, lower_rad: vc.alpha, exact: false };
-    // Exactness: corner cubes of side lambda * r at candidate vertices, on each of which |x| is
-    // monotone along every axis, and boxes covering the rest of the box, all below the best
-    // vertex value. Around the nominal (x_c = 0) the linear model is symmetric, so the
-    // opposite vertex ties to first order and must be a candidate too.
-    let x_max = xc.norm() + r * (mm[0].norm() + mm[1].norm() + mm[2].norm());
+    let at = region.vertex(best_s);
+    let vc = config(n, trig, at)?;
+    let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
+    // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
+    // monotone along every axis, and boxes covering the rest, all below the best vertex value.
+    let x_max = xc.norm() + r[0] * mm[0].norm() + r[1] * mm[1].norm() + r[2] * mm[2].norm();
+    let de = e.hd * sr;
     let monotone_at = |sv: [f64; 3], lambda: f64| {
-        (0..3).all(|j| {
+        (0..3).filter(|&j| r[j] > 0.0).all(|j| {
             let sj = sv[j];
             let mut xi = sj * xc.dot(&mm[j]);
             for k in 0..3 {
                 let ck = sv[k] * sj * mm[k].dot(&mm[j]);
-                xi += r * if ck >= 0.0 { (1.0 - lambda) * ck } else { ck };
+                xi += r[k] * if ck >= 0.0 { (1.0 - lambda) * ck } else { ck };
             }
-            let err = x_max * 3.0 * hd * r + rem * (mm[j].norm() + 3.0 * hd * r);
+            let err = x_max * de + rem * (mm[j].norm() + de);
             xi - err > MARGIN * mm[j].norm() * x_max
         })
     };
-    // The largest linear-model value over a box given per axis as [lo, hi] in units of r.
+    // The largest linear-model value over a box given per axis as [lo, hi] in units of r_j.
     let box_max = |iv: [[f64; 2]; 3]| {
         let mut m: f64 = 0.0;
         for s in SIGNS {
-            let pick = |j: usize| r * if s[j] > 0.0 { iv[j][1] } else { iv[j][0] };
+            let pick = |j: usize| r[j] * if s[j] > 0.0 { iv[j][1] } else { iv[j][0] };
             m = m.max(lin([pick(0), pick(1), pick(2)]));
         }
         m
     };
-    // The interval s * [a, b] (a <= b), as [lo, hi].
     let signed = |sj: f64, a: f64, b: f64| if sj > 0.0 { [a, b] } else { [-b, -a] };
+    let free: Vec<usize> = (0..3).filter(|&j| r[j] > 0.0).collect();
     let opposite = best_s.map(|x| -x);
     let mut other: Option<Config> = None;
     for lambda in [0.5, 0.1, 0.01] {
@@ -236,30 +293,29 @@ fn alpha_bound(
             continue;
         }
         let keep = 1.0 - lambda;
-        // One candidate: the rest is covered by three slabs s_j delta_j <= (1 - lambda) r.
-        let slabs = (0..3).all(|j| {
+        // One candidate: the rest is covered by slabs s_j delta_j <= (1 - lambda) r_j.
+        let slabs = free.iter().all(|&j| {
             let mut iv = [[-1.0, 1.0]; 3];
             iv[j] = signed(best_s[j], -1.0, keep);
-            box_max(iv) + rem < bound.lower * (1.0 - MARGIN)
+            box_max(iv) + rem < step.lower * (1.0 - MARGIN)
         });
         if slabs {
-            bound.upper = bound.lower;
-            bound.exact = true;
-            break;
+            step.upper = step.lower;
+            step.exact = true;
+            return Ok(step);
         }
-        // Two opposite candidates: the rest is covered by nine boxes, one per pair (j, k) with
-        // s_j delta_j <= (1 - lambda) r and s_k delta_k >= -(1 - lambda) r.
+        // Two opposite candidates: the rest is covered by the boxes, one per pair (j, k), with
+        // s_j delta_j <= (1 - lambda) r_j and s_k delta_k >= -(1 - lambda) r_k.
         if !monotone_at(opposite, lambda) {
             continue;
         }
         if other.is_none() {
-            other = Some(config(n, vertex(&c, r, opposite))?);
-            *evaluations += 1;
+            other = Some(config(n, trig, region.vertex(opposite))?);
         }
         let o = other.as_ref().expect("just set");
-        let top = bound.lower.max(o.sin_alpha);
-        let rest = (0..3).all(|j| {
-            (0..3).all(|k| {
+        let top = step.lower.max(o.sin_alpha);
+        let rest = free.iter().all(|&j| {
+            free.iter().all(|&k| {
                 let mut iv = [[-1.0, 1.0]; 3];
                 if j == k {
                     iv[j] = signed(best_s[j], -keep, keep);
@@ -271,64 +327,55 @@ fn alpha_bound(
             })
         });
         if rest {
-            if o.sin_alpha > bound.lower {
-                bound = Bound { upper: o.sin_alpha, lower: o.sin_alpha, lower_at: o.offsets, lower_rad: o.alpha, exact: true };
-            } else {
-                bound.upper = bound.lower;
-                bound.exact = true;
+            if o.sin_alpha > step.lower {
+                step.lower = o.sin_alpha;
+                step.at = o.offsets;
             }
-            break;
+            step.upper = step.lower;
+            step.exact = true;
+            return Ok(step);
         }
     }
-    Ok(bound)
+    Ok(step)
 }
 
-fn beta_bound(
-    n: &Nominal,
-    cc: &Config,
-    omega: &[Vector3<f64>; 3],
-    c: [f64; 3],
-    r: f64,
-    ht: f64,
-    evaluations: &mut u64,
-) -> Result<Bound, LeftAssemblyMode> {
+/// `sign * tau` on a region (its maximum for `sign = 1`, minus its minimum for `-1`).
+fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f64) -> Result<Step, LeftAssemblyMode> {
+    let cc = &e.center;
     // Quaternion (w, V) of R0^T R(c), V in the base frame; Q = w^2 + t^2, t = V . d0.
     let w = cc.qw.sqrt() / 2.0;
     let vb = cc.qv / (2.0 * cc.qw.sqrt());
     let t = vb.dot(&n.d0);
     let q = w * w + t * t;
     // d tau / d delta_j = 2 (w t' - t w') / Q, with omega turned back by the relative rotation.
-    let grad: [f64; 3] = omega.map(|om| {
+    let grad: [f64; 3] = e.omega.map(|om| {
         let back = n.v0[0] * cc.v[0].dot(&om) + n.v0[1] * cc.v[1].dot(&om) + n.v0[2] * cc.v[2].dot(&om);
         let dt = 0.5 * n.d0.dot(&(back * w + vb.cross(&back)));
         let dw = -0.5 * vb.dot(&back);
-        2.0 * (w * dt - t * dw) / q
+        sign * 2.0 * (w * dt - t * dw) / q
     });
-    let rem = 4.5 * ht * r * r;
-    let slope: f64 = grad.iter().map(|g| g.abs()).sum::<f64>() * r;
-    let sgn = grad.map(|g| if g >= 0.0 { 1.0 } else { -1.0 });
-    let monotone = grad.iter().all(|g| g.abs() > 3.0 * ht * r * (1.0 + MARGIN));
-    if monotone {
-        // tau is monotone along every axis: its extremes are at two opposite vertices.
-        let hi = config(n, vertex(&c, r, sgn))?;
-        let lo = config(n, vertex(&c, r, sgn.map(|s| -s)))?;
-        *evaluations += 2;
-        let (value, at) = if hi.tau >= -lo.tau { (hi.tau, hi.offsets) } else { (-lo.tau, lo.offsets) };
-        return Ok(Bound { upper: value, lower: value, lower_at: at, lower_rad: value, exact: true });
+    let sr = region.sum_r();
+    let slack = e.ht * sr * (1.0 + MARGIN);
+    let upper = sign * cc.tau() + (0..3).map(|j| grad[j].abs() * region.r[j]).sum::<f64>() + 0.5 * e.ht * sr * sr;
+    // Axes along which the function is monotone on the region: the maximum is on that face.
+    let mut reduced = *region;
+    for j in 0..3 {
+        if region.r[j] > 0.0 && grad[j].abs() > slack {
+            reduced.c[j] += grad[j].signum() * region.r[j];
+            reduced.r[j] = 0.0;
+        }
     }
-    let upper = (cc.tau + slope).max(-(cc.tau - slope)) + rem;
-    let dir = if cc.tau >= 0.0 { 1.0 } else { -1.0 };
-    let at = vertex(&c, r, sgn.map(|s| s * dir));
-    let vc = config(n, at)?;
-    *evaluations += 1;
-    Ok(Bound { upper, lower: vc.tau.abs(), lower_at: at, lower_rad: vc.tau.abs(), exact: false })
+    let toward = grad.map(|g| if g >= 0.0 { 1.0 } else { -1.0 });
+    let at = reduced.vertex(toward);
+    let value = sign * config(n, trig, at)?.tau();
+    let exact = reduced.r == [0.0; 3];
+    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced })
 }
 
-/// A box waiting in the branch and bound, ordered by its upper bound.
+/// A region waiting in the branch and bound, ordered by its parent's upper bound.
 struct Open {
     upper: f64,
-    c: [f64; 3],
-    r: f64,
+    region: Region,
 }
 
 impl PartialEq for Open {
@@ -348,87 +395,129 @@ impl Ord for Open {
     }
 }
 
-/// The result of one measure's search.
+/// The result of one measure's search, in the measure's units.
+#[derive(Clone, Copy, Debug)]
 struct Search {
-    best: Bound,
+    lower: f64,
+    at: [f64; 3],
     upper: f64,
     converged: bool,
-    evaluations: u64,
 }
 
-/// Branch and bound for one measure (`pick` chooses alpha or beta), from the root bounds;
-/// `to_rad` maps a bound to radians, where the tolerance applies.
+/// Best-first branch and bound of one measure. `step` analyses a region given its
+/// enclosure (`root` for the whole box, `None` where that enclosure fails); `value` is the
+/// measure at a configuration; `floor` is a value already attained elsewhere (the search may
+/// stop once its bound is below it); `to_rad` maps values to radians, where `tol` applies.
+#[allow(clippy::too_many_arguments)]
 fn search(
     n: &Nominal,
-    root: Bound,
-    tol: f64,
+    trig: &Trig,
+    root: Option<&Enclosure>,
     budget: usize,
-    pick: impl Fn(&BoxBounds) -> Bound,
+    tol: f64,
+    floor: f64,
+    step: impl Fn(&Enclosure, &Region) -> Result<Step, LeftAssemblyMode>,
+    value: impl Fn(&Config) -> f64,
     to_rad: impl Fn(f64) -> f64,
-) -> Search {
-    let mut best = root;
-    let mut evaluations = 0;
-    if root.exact {
-        return Search { best, upper: root.upper, converged: true, evaluations };
-    }
+) -> Result<Search, LeftAssemblyMode> {
+    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let mut best = Search { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false };
     let mut open = BinaryHeap::new();
-    open.push(Open { upper: root.upper, c: [0.0; 3], r: n.eps });
-    let mut analysed = 1;
-    while let Some(top) = open.peek() {
-        if to_rad(top.upper) <= best.lower_rad * (1.0 + tol) {
-            return Search { best, upper: top.upper.max(best.lower), converged: true, evaluations };
-        }
-        if analysed >= budget {
+    open.push(Open { upper: f64::INFINITY, region: full });
+    let mut analysed = 0;
+    let done = |upper: f64, lower: f64| to_rad(upper) <= to_rad(lower.max(floor)) * (1.0 + tol);
+    while let Some(top) = open.pop() {
+        if done(top.upper, best.lower) || analysed >= budget {
+            open.push(top);
             break;
         }
-        let b = open.pop().expect("peeked");
-        let r = b.r / 2.0;
-        for s in SIGNS {
-            let c = vertex(&b.c, r, s);
-            analysed += 1;
-            match analyse(n, c, r) {
-                Ok(bb) => {
-                    evaluations += bb.evaluations;
-                    let m = pick(&bb);
-                    if m.lower > best.lower {
-                        best = m;
-                    }
-                    // An exact box is settled: its maximum is its lower bound, already kept.
-                    if !m.exact {
-                        open.push(Open { upper: m.upper, c, r });
+        analysed += 1;
+        let result = match (analysed, root) {
+            (1, Some(e)) => step(e, &top.region),
+            (1, None) => Err(LeftAssemblyMode),
+            _ => enclose(n, trig, &top.region).and_then(|e| step(&e, &top.region)),
+        };
+        match result {
+            Ok(s) => {
+                if s.lower > best.lower {
+                    best.lower = s.lower;
+                    best.at = s.at;
+                }
+                if !s.exact {
+                    let upper = s.upper.min(top.upper);
+                    if s.reduced != top.region {
+                        open.push(Open { upper, region: s.reduced });
+                    } else {
+                        open.extend(top.region.split().into_iter().map(|region| Open { upper, region }));
                     }
                 }
-                // Too close to a singularity at this size: keep it open with the parent's bound.
-                Err(_) => open.push(Open { upper: b.upper, c, r }),
             }
+            // Too close to a singularity to be bounded at this size: split, keeping the bound.
+            Err(_) => open.extend(top.region.split().into_iter().map(|region| Open { upper: top.upper, region })),
         }
     }
+    if best.lower == f64::NEG_INFINITY {
+        // Nothing could be bounded: the corners give the attained value, there is no bound.
+        for s in SIGNS {
+            let at = full.vertex(s);
+            let v = value(&config(n, trig, at)?);
+            if v > best.lower {
+                best.lower = v;
+                best.at = at;
+            }
+        }
+        return Ok(Search { upper: f64::INFINITY, converged: false, ..best });
+    }
     match open.peek() {
-        // Every box settled exactly: the best of them is the maximum.
-        None => Search { best, upper: best.lower, converged: true, evaluations },
-        Some(t) => Search { best, upper: t.upper.max(best.lower), converged: false, evaluations },
+        None => Ok(Search { upper: best.lower, converged: true, ..best }),
+        Some(t) => Ok(Search { upper: t.upper.max(best.lower), converged: done(t.upper, best.lower), ..best }),
     }
 }
 
-/// Bounds for a root box whose enclosures fail: the corners as lower bounds, no upper bound.
-fn unbounded_root(n: &Nominal) -> Result<BoxBounds, LeftAssemblyMode> {
-    let inf = |lower: f64, at: [f64; 3], rad: f64| Bound { upper: f64::INFINITY, lower, lower_at: at, lower_rad: rad, exact: false };
-    let mut alpha = inf(-1.0, [0.0; 3], 0.0);
-    let mut beta = inf(-1.0, [0.0; 3], 0.0);
-    for s in SIGNS {
-        let v = config(n, vertex(&[0.0; 3], n.eps, s))?;
-        if v.sin_alpha > alpha.lower {
-            alpha = inf(v.sin_alpha, v.offsets, v.alpha);
+/// Follows `value` uphill from `start` inside the box `[-eps, eps]^3` (pattern search along
+/// the axes, clamped to the faces, halving the step until it is below 1e-7 eps): the
+/// attained lower bound of a search whose maximum was not proven at a vertex.
+fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Config) -> f64) -> Search {
+    let (mut at, mut best) = (start.at, start.lower);
+    let mut h = n.eps / 8.0;
+    while h > n.eps * 1e-7 {
+        let mut moved = false;
+        for j in 0..3 {
+            for dir in [1.0, -1.0] {
+                let mut p = at;
+                p[j] = (p[j] + dir * h).clamp(-n.eps, n.eps);
+                if p[j] == at[j] {
+                    continue;
+                }
+                if let Ok(c) = config(n, trig, p) {
+                    let v = value(&c);
+                    if v > best {
+                        (at, best, moved) = (p, v, true);
+                        break;
+                    }
+                }
+            }
         }
-        if v.tau.abs() > beta.lower {
-            beta = inf(v.tau.abs(), v.offsets, v.tau.abs());
+        if !moved {
+            h /= 2.0;
         }
     }
-    Ok(BoxBounds { alpha, beta, evaluations: 8 })
+    Search { lower: best, at, upper: start.upper.max(best), ..start }
 }
 
 fn location(offsets: &[f64; 3], eps: f64) -> BoxLocation {
     BoxLocation::from_ends(offsets.iter().filter(|d| d.abs() == eps).count())
+}
+
+/// Whether the root box's certificates close alpha and beta exactly, without bisection
+/// (`None` where its enclosure fails): for diagnostics and tests.
+pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
+    let trig = Trig::new(n);
+    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let e = enclose(n, &trig, &full).ok()?;
+    let a = alpha_step(n, &trig, &e, &full).ok()?.exact;
+    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s).is_ok_and(|t| t.exact));
+    Some((a, b))
 }
 
 impl Maximizer for Certified {
@@ -437,30 +526,34 @@ impl Maximizer for Certified {
     }
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
-        let root = analyse(n, [0.0; 3], n.eps).or_else(|_| unbounded_root(n))?;
+        let trig = Trig::new(n);
+        let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+        let root = enclose(n, &trig, &full).ok();
         let asin = |s: f64| s.min(1.0).asin();
-        let a = search(n, root.alpha, self.tol, self.budget, |b| b.alpha, asin);
-        let b = search(n, root.beta, self.tol, self.budget, |b| b.beta, |x| x);
-        // alpha's bounds are on sin alpha (< 1 on a bounded box): back to radians. An exact
-        // maximum keeps its exact radian value rather than asin(sin alpha).
-        let alpha_upper = if a.converged && a.upper <= a.best.lower { a.best.lower_rad } else { asin(a.upper) };
-        let extremum = |s: &Search, upper: f64| Extremum {
-            value: s.best.lower_rad,
-            offsets: s.best.lower_at,
-            location: location(&s.best.lower_at, n.eps),
-            upper: Some(upper.max(s.best.lower_rad)),
+        let (budget, tol) = (self.budget, self.tol);
+        // Where the maximum was not proven at a point, the lower bound is improved uphill, so
+        // that it is never below any sample of the box near it (the grid's, say).
+        let polish = |s: Search, value: &dyn Fn(&Config) -> f64| if s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
+        let sin_alpha = |c: &Config| c.sin_alpha;
+        let a = search(n, &trig, root.as_ref(), budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, &trig, e, r), sin_alpha, asin)?;
+        let a = polish(a, &sin_alpha);
+        let twist = |sign: f64, floor: f64| -> Result<Search, LeftAssemblyMode> {
+            let value = move |c: &Config| sign * c.tau();
+            let s = search(n, &trig, root.as_ref(), budget, tol, floor, |e, r| twist_step(n, &trig, e, r, sign), value, |x| x)?;
+            Ok(polish(s, &value))
         };
+        let plus = twist(1.0, f64::NEG_INFINITY)?;
+        let minus = twist(-1.0, plus.lower)?;
+        let beta = if minus.lower > plus.lower { minus } else { plus };
+        let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
+        let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
+        let alpha_lower = config(n, &trig, a.at)?.alpha();
+        let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
         Ok(PixelMax {
-            alpha: extremum(&a, alpha_upper),
-            beta: extremum(&b, b.upper),
-            evaluations: root.evaluations + a.evaluations + b.evaluations,
-            certified: Some(a.converged && b.converged),
+            alpha: Extremum { value: alpha_lower, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha_upper) },
+            beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta_upper) },
+            evaluations: trig.solves.get(),
+            certified: Some(a.converged && beta_converged),
         })
     }
-}
-
-/// Whether the root box's certificates close alpha and beta exactly, without bisection
-/// (`None` where its enclosures fail): for diagnostics and tests.
-pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
-    analyse(n, [0.0; 3], n.eps).ok().map(|b| (b.alpha.exact, b.beta.exact))
 }
