@@ -62,6 +62,10 @@ pub struct SweepArgs {
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
     #[arg(long, default_value_t = 1e-4, value_parser = parse_tol)]
     pub tol: f64,
+    /// Regions `certified` may analyse per pixel and measure before giving up (the pixel is
+    /// then reported uncertified).
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++).
     #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
     pub mode: WorkingMode,

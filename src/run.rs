@@ -23,8 +23,9 @@ pub struct Parameters {
     pub method: &'static str,
     /// Grid samples per joint (`grid` only).
     pub samples: Option<usize>,
-    /// Relative tolerance (`certified` only).
+    /// Relative tolerance and per-pixel budget (`certified` only).
     pub tol: Option<f64>,
+    pub budget: Option<u32>,
     pub mode: String,
     pub threads: usize,
 }
@@ -59,6 +60,7 @@ impl Parameters {
             },
             samples: (args.method == MethodArg::Grid).then_some(args.samples),
             tol: (args.method == MethodArg::Certified).then_some(args.tol),
+            budget: (args.method == MethodArg::Certified).then_some(args.budget),
             mode: args.mode.to_string(),
             threads,
         }
@@ -66,7 +68,10 @@ impl Parameters {
 
     /// A markdown list.
     pub fn markdown(&self) -> String {
-        let samples = self.samples.map_or(String::new(), |n| format!(", N = {n} samples per joint ({} solves per pixel)", n * n * n));
+        let mut samples = self.samples.map_or(String::new(), |n| format!(", N = {n} samples per joint ({} solves per pixel)", n * n * n));
+        if let (Some(tol), Some(budget)) = (self.tol, self.budget) {
+            samples = format!(", relative tolerance {tol:e}, budget {budget} regions per pixel and measure");
+        }
         format!(
             "- torsion slices σ: {:?} deg\n- disc: θ ≤ {}°, {} x {} pixels\n- joint errors: ±{}° on each actuated joint\n\
              - method: {}{samples}\n- working mode: {}\n",
@@ -79,7 +84,7 @@ impl Parameters {
     pub fn recording_id(&self) -> String {
         let key = format!(
             "{:?}|{}|{}|{}|{}|{:?}|{}|{:?}",
-            self.sigma_deg, self.theta_max_deg, self.pixels, self.eps_deg, self.method, self.samples, self.mode, self.tol
+            self.sigma_deg, self.theta_max_deg, self.pixels, self.eps_deg, self.method, self.samples, self.mode, (self.tol, self.budget)
         );
         // FNV-1a, 64 bits: stable across platforms and Rust versions.
         let hash = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
@@ -175,7 +180,7 @@ fn make_method(args: &SweepArgs) -> Box<dyn Maximizer> {
     match args.method {
         MethodArg::Grid => Box::new(Grid { samples: args.samples }),
         MethodArg::Corners => Box::new(Corners),
-        MethodArg::Certified => Box::new(Certified { tol: args.tol, ..Certified::default() }),
+        MethodArg::Certified => Box::new(Certified { tol: args.tol, budget: args.budget as usize }),
     }
 }
 
@@ -256,7 +261,7 @@ fn open_recording(args: &SweepArgs, params: &Parameters) -> Result<Option<Record
     let rec = rerun::RecordingStreamBuilder::new(record::APP_ID)
         .recording_id(id)
         .batcher_config(rerun::log::ChunkBatcherConfig::NEVER)
-        .with_blueprint(record::blueprint())
+        .with_blueprint(record::blueprint(args.method == MethodArg::Certified))
         .set_sinks(sinks)
         .context("cannot open the recording")?;
     rec.set_log_time_enabled(false);
@@ -264,14 +269,21 @@ fn open_recording(args: &SweepArgs, params: &Parameters) -> Result<Option<Record
 }
 
 fn send_properties(rec: &rerun::RecordingStream, p: &Parameters) -> Result<()> {
-    let values = rerun::AnyValues::default()
+    let mut values = rerun::AnyValues::default()
         .with_component::<rerun::components::Text>("sigma_deg", [format!("{:?}", p.sigma_deg)])
         .with_component::<rerun::components::Scalar>("theta_max_deg", [p.theta_max_deg])
         .with_component::<rerun::components::Scalar>("pixels", [p.pixels as f64])
         .with_component::<rerun::components::Scalar>("eps_deg", [p.eps_deg])
         .with_component::<rerun::components::Text>("method", [p.method])
-        .with_component::<rerun::components::Scalar>("samples", [p.samples.map_or(f64::NAN, |n| n as f64)])
         .with_component::<rerun::components::Text>("mode", [p.mode.clone()]);
+    if let Some(n) = p.samples {
+        values = values.with_component::<rerun::components::Scalar>("samples", [n as f64]);
+    }
+    if let (Some(tol), Some(budget)) = (p.tol, p.budget) {
+        values = values
+            .with_component::<rerun::components::Scalar>("tol", [tol])
+            .with_component::<rerun::components::Scalar>("budget", [budget as f64]);
+    }
     rec.send_property("parameters", &values)?;
     Ok(())
 }
@@ -292,6 +304,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         raster,
         color_max_deg: args.color_max.unwrap_or(6.0 * args.eps),
         amplification_max: args.color_max.map_or(6.0, |c| c / args.eps),
+        tol: (args.method == MethodArg::Certified).then_some(args.tol),
     };
     // Nothing is created before the summary's directory is known to exist.
     if let Some(path) = &args.summary {

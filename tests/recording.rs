@@ -13,7 +13,11 @@ use std::path::Path;
 const ARGS: [&str; 8] = ["--sigma", "0,120", "--pixels", "31", "--samples", "3", "--eps", "0.02"];
 
 fn record(path: &Path) {
-    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
+    record_with(path, &[]);
+}
+
+fn record_with(path: &Path, extra: &[&str]) {
+    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(extra).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
 }
 
 /// Records into a fresh temporary directory (kept alive by the returned handle) and decodes.
@@ -177,4 +181,30 @@ fn the_decode_check_catches_a_truncated_recording() {
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
     assert!(std::panic::catch_unwind(|| decode(&cut)).is_err(), "a truncated file passed the decode check");
+}
+
+#[test]
+fn certified_recording_has_gap_maps_within_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.rrd");
+    record_with(&path, &["--method", "certified"]);
+    let (chunks, _) = decode(&path);
+    let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    for e in ["/maps/alpha_gap", "/maps/beta_gap", "/stats/uncertified_pixels"] {
+        assert!(entities.contains(e), "{e} missing");
+    }
+    let uncertified: f64 = chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/stats/uncertified_pixels")
+        .flat_map(|c| c.iter_component::<rerun::components::Scalar>(rerun::Scalars::descriptor_scalars().component).flat_map(|v| v.to_vec()).collect::<Vec<_>>())
+        .map(|s| s.0.0)
+        .sum();
+    for map in ["/maps/alpha_gap", "/maps/beta_gap"] {
+        let gaps = depth_maps(&chunks, map);
+        assert_eq!(gaps.len(), 2);
+        let above = gaps.values().flatten().filter(|g| g.is_finite() && **g > 1e-4 * 1.0001).count();
+        // Every pixel above the tolerance is one of the counted uncertified pixels.
+        assert!(above as f64 <= uncertified, "{map}: {above} pixels above tol, {uncertified} uncertified");
+        assert!(gaps.values().flatten().filter(|g| g.is_finite()).count() > 1000);
+    }
 }

@@ -7,6 +7,7 @@
 //! | `maps/alpha_max_deg`, `maps/beta_max_deg` | `DepthImage` f32, degrees, NaN outside/singular | per slice |
 //! | `maps/alpha_amplification`, `maps/beta_amplification` | `DepthImage` f32, alpha_max/eps | per slice |
 //! | `maps/mask` | `Image` RGBA: opaque outside the disc and at singular pixels | per slice |
+//! | `maps/alpha_gap`, `maps/beta_gap` | `DepthImage` f32, relative gap (upper − lower)/lower (certified only) | per slice |
 //! | `maps/argmax/alpha`, `maps/argmax/beta` | `SegmentationImage` u8 (1 corner, 2 edge, 3 face, 4 inside) | per slice |
 //! | `polar/rings`, `polar/spokes`, `polar/labels` | `LineStrips2D`, `Points2D` | static |
 //! | `legend/gradient`, `legend/labels` | `LineStrips2D` colour cells, `Points2D` | static |
@@ -15,7 +16,7 @@
 //! | `singularities/tt_space/curves`, `singularities/tt_space/slice` | `LineStrips3D` | static / per slice |
 //! | `robot/nominal/*`, `robot/actual/*` | `LineStrips3D`, `Arrows3D` | per slice (worst-alpha pixel) |
 //! | `home/robot/*` | `LineStrips3D`, `Arrows3D` | static |
-//! | `stats/alpha_max_deg/{max,mean}`, `stats/beta_max_deg/{max,mean}`, `stats/singular_pixels` | `Scalars` | per slice |
+//! | `stats/alpha_max_deg/{max,mean}`, `stats/beta_max_deg/{max,mean}`, `stats/singular_pixels`, `stats/uncertified_pixels` | `Scalars` | per slice |
 //! | `notes/about`, `notes/slice` | `TextDocument` markdown | static / per slice |
 //!
 //! Timeline: `sigma_deg` (sequence, whole degrees).
@@ -48,6 +49,8 @@ pub struct Layout {
     pub color_max_deg: f64,
     /// Upper end of the shared amplification colour range.
     pub amplification_max: f64,
+    /// Relative tolerance of a certifying method: the top of the gap maps' colour scale.
+    pub tol: Option<f64>,
 }
 
 /// The colours of the drawing.
@@ -75,7 +78,7 @@ pub fn log_static_scene(rec: &RecordingStream, layout: &Layout, notes_md: &str) 
     log_tt_space_curves(rec)?;
     log_home_robot(rec)?;
     rec.log_static("notes/about", &rerun::TextDocument::from_markdown(notes_md))?;
-    log_series_styles(rec)?;
+    log_series_styles(rec, layout.tol.is_some())?;
     Ok(())
 }
 
@@ -168,14 +171,18 @@ fn log_tt_space_curves(rec: &RecordingStream) -> rerun::RecordingStreamResult<()
     )
 }
 
-fn log_series_styles(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+fn log_series_styles(rec: &RecordingStream, certified: bool) -> rerun::RecordingStreamResult<()> {
     for (path, name) in [
         ("stats/alpha_max_deg/max", "max α_max (deg)"),
         ("stats/alpha_max_deg/mean", "mean α_max (deg)"),
         ("stats/beta_max_deg/max", "max β_max (deg)"),
         ("stats/beta_max_deg/mean", "mean β_max (deg)"),
         ("stats/singular_pixels", "singular pixels"),
+        ("stats/uncertified_pixels", "uncertified pixels"),
     ] {
+        if path == "stats/uncertified_pixels" && !certified {
+            continue;
+        }
         rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))?;
     }
     Ok(())
@@ -231,12 +238,19 @@ fn log_maps(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::Rec
     rec.log("maps/beta_max_deg", &depth_image(&slice.beta_max_deg(), p, layout.color_max_deg))?;
     rec.log("maps/alpha_amplification", &depth_image(&slice.alpha_amplification(), p, layout.amplification_max))?;
     rec.log("maps/beta_amplification", &depth_image(&slice.beta_amplification(), p, layout.amplification_max))?;
+    if let Some(tol) = layout.tol {
+        rec.log("maps/alpha_gap", &depth_image(&slice.alpha_gap(), p, tol))?;
+        rec.log("maps/beta_gap", &depth_image(&slice.beta_gap(), p, tol))?;
+    }
     let class = |alpha: bool| -> Vec<u8> {
         slice
             .pixels
             .iter()
             .map(|px| match px {
-                Pixel::Valid(m) => CLASS_CORNER + (if alpha { m.alpha.location } else { m.beta.location }) as u8,
+                // An uncertified pixel's argmax is not known: no class.
+                Pixel::Valid(m) if m.certified != Some(false) => {
+                    CLASS_CORNER + (if alpha { m.alpha.location } else { m.beta.location }) as u8
+                }
                 _ => 0,
             })
             .collect()
@@ -311,6 +325,7 @@ fn log_stats(rec: &RecordingStream, stats: &SliceStats) -> rerun::RecordingStrea
         ("stats/beta_max_deg/max", stats.beta_max_deg.max),
         ("stats/beta_max_deg/mean", stats.beta_max_deg.mean),
         ("stats/singular_pixels", stats.pixels.singular as f64),
+        ("stats/uncertified_pixels", stats.uncertified.map_or(f64::NAN, |u| u as f64)),
     ] {
         if v.is_finite() {
             rec.log(path, &rerun::Scalars::single(v))?;
@@ -359,7 +374,7 @@ fn map_view(name: &str, map: &str) -> Spatial2DView {
 
 /// The layout: alpha and beta maps (with tabs for amplification and argmax), the robot,
 /// the T&T singularity space, the statistics and the notes.
-pub fn blueprint() -> Blueprint {
+pub fn blueprint(with_gaps: bool) -> Blueprint {
     let argmax_view = |name: &str, m: &str| {
         Spatial2DView::new(name).with_origin("/").with_contents([
             format!("+ /maps/argmax/{m}"),
@@ -367,16 +382,18 @@ pub fn blueprint() -> Blueprint {
             "+ /singularities/slice/**".to_owned(),
         ])
     };
-    let alpha = Tabs::new([
-        map_view("α max (deg)", "alpha_max_deg").into(),
-        map_view("α amplification (α max / ε)", "alpha_amplification").into(),
-        argmax_view("α argmax in the box", "alpha").into(),
-    ]);
-    let beta = Tabs::new([
-        map_view("β max (deg)", "beta_max_deg").into(),
-        map_view("β amplification (β max / ε)", "beta_amplification").into(),
-        argmax_view("β argmax in the box", "beta").into(),
-    ]);
+    let tabs = |m: &str, greek: &str| {
+        let mut views = vec![
+            map_view(&format!("{greek} max (deg)"), &format!("{m}_max_deg")).into(),
+            map_view(&format!("{greek} amplification ({greek} max / ε)"), &format!("{m}_amplification")).into(),
+            argmax_view(&format!("{greek} argmax in the box"), m).into(),
+        ];
+        if with_gaps {
+            views.push(map_view(&format!("{greek} certified gap (upper − lower) / lower"), &format!("{m}_gap")).into());
+        }
+        Tabs::new(views)
+    };
+    let (alpha, beta) = (tabs("alpha", "α"), tabs("beta", "β"));
     let robot = Tabs::new([
         Spatial3DView::new("Agile Eye at the slice's worst α").with_origin("/robot").into(),
         Spatial3DView::new("Agile Eye at home").with_origin("/home").into(),
@@ -384,7 +401,17 @@ pub fn blueprint() -> Blueprint {
     let right = Vertical::new([
         robot.into(),
         Spatial3DView::new("Singularities in T&T space (θcosφ, θsinφ, σ) deg").with_origin("/singularities/tt_space").into(),
-        TimeSeriesView::new("Statistics over σ").with_origin("/stats").into(),
+        Tabs::new([
+            TimeSeriesView::new("Errors over σ (deg)")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/alpha_max_deg/**", "+ /stats/beta_max_deg/**"])
+                .into(),
+            TimeSeriesView::new("Pixel counts over σ")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/singular_pixels", "+ /stats/uncertified_pixels"])
+                .into(),
+        ])
+        .into(),
         Tabs::new([
             TextDocumentView::new("This slice").with_origin("/notes/slice").into(),
             TextDocumentView::new("About").with_origin("/notes/about").into(),
@@ -419,9 +446,15 @@ pub fn about_markdown(params_md: &str, layout: &Layout) -> String {
          The amplification tabs show α_max/ε and β_max/ε (shared scale 0 to {:.1}); the argmax tabs show where in the \
          joint-error box the maximum was found: corner, edge, face or inside.\n\n\
          The 3D view poses the robot at the slice's worst-α pixel: blue is nominal, orange the worst actual pose \
-         (platform and camera axis).\n",
+         (platform and camera axis).\n{}",
         layout.raster.theta_max.to_degrees(),
         layout.color_max_deg,
         layout.amplification_max,
+        layout.tol.map_or(String::new(), |tol| format!(
+            "\n## Certified maxima\n\nThe maps show the largest error attained at a joint error in the box (a lower bound); \
+             the gap tabs show (upper − lower)/lower, where upper is a proven upper bound, on a scale 0 to {tol:e}. \
+             Pixels whose gap could not be closed to {tol:e} within the budget (next to singularities) are counted as \
+             uncertified (`stats/uncertified_pixels`) and show a gap above the scale; their argmax class is left blank.\n"
+        )),
     )
 }

@@ -29,7 +29,7 @@
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
-use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax};
+use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, SAMPLE_SINGULAR_SINE};
 use crate::agile_eye::{base_axis, intermediate_axis};
 use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
@@ -107,9 +107,10 @@ impl Config {
 fn config(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
     let w = trig.axes(&offsets);
     trig.solves.set(trig.solves.get() + 1);
-    let (v, _) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
+    let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
     let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
-    if !(qw >= 1.0) {
+    // The grid's criteria, so that both methods call the same pixels singular.
+    if !(qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
         return Err(LeftAssemblyMode);
     }
     let qv = n.v0[0].cross(&v[0]) + n.v0[1].cross(&v[1]) + n.v0[2].cross(&v[2]);
@@ -247,15 +248,17 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     let r = region.r;
     let sr = region.sum_r();
     let rem = 0.5 * e.hd * sr * sr;
-    let lin = |d: [f64; 3]| (xc + mm[0] * d[0] + mm[1] * d[1] + mm[2] * d[2]).norm();
-    let (mut best, mut best_s) = (-1.0, SIGNS[0]);
+    // Squared norms: comparisons need no square roots.
+    let lin2 = |d: [f64; 3]| (xc + mm[0] * d[0] + mm[1] * d[1] + mm[2] * d[2]).norm_squared();
+    let (mut best2, mut best_s) = (-1.0, SIGNS[0]);
     for s in SIGNS {
-        let value = lin([s[0] * r[0], s[1] * r[1], s[2] * r[2]]);
-        if value > best {
-            best = value;
+        let value = lin2([s[0] * r[0], s[1] * r[1], s[2] * r[2]]);
+        if value > best2 {
+            best2 = value;
             best_s = s;
         }
     }
+    let best = best2.sqrt();
     let at = region.vertex(best_s);
     let vc = config(n, trig, at)?;
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
@@ -275,14 +278,18 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             xi - err > MARGIN * mm[j].norm() * x_max
         })
     };
-    // The largest linear-model value over a box given per axis as [lo, hi] in units of r_j.
-    let box_max = |iv: [[f64; 2]; 3]| {
-        let mut m: f64 = 0.0;
-        for s in SIGNS {
-            let pick = |j: usize| r[j] * if s[j] > 0.0 { iv[j][1] } else { iv[j][0] };
-            m = m.max(lin([pick(0), pick(1), pick(2)]));
+    // Whether the linear model plus the remainder stays below `value` on a box given per axis
+    // as [lo, hi] in units of r_j (the model's norm is largest at a vertex).
+    let box_below = |iv: [[f64; 2]; 3], value: f64| {
+        let room = value * (1.0 - MARGIN) - rem;
+        if !(room > 0.0) {
+            return false;
         }
-        m
+        let room2 = room * room;
+        SIGNS.iter().all(|s| {
+            let pick = |j: usize| r[j] * if s[j] > 0.0 { iv[j][1] } else { iv[j][0] };
+            lin2([pick(0), pick(1), pick(2)]) < room2
+        })
     };
     let signed = |sj: f64, a: f64, b: f64| if sj > 0.0 { [a, b] } else { [-b, -a] };
     let free: Vec<usize> = (0..3).filter(|&j| r[j] > 0.0).collect();
@@ -293,12 +300,15 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             continue;
         }
         let keep = 1.0 - lambda;
-        // One candidate: the rest is covered by slabs s_j delta_j <= (1 - lambda) r_j.
-        let slabs = free.iter().all(|&j| {
-            let mut iv = [[-1.0, 1.0]; 3];
-            iv[j] = signed(best_s[j], -1.0, keep);
-            box_max(iv) + rem < step.lower * (1.0 - MARGIN)
-        });
+        // One candidate: the rest is covered by slabs s_j delta_j <= (1 - lambda) r_j. Around
+        // the nominal (x_c = 0 to rounding) the opposite vertex ties, so this cannot succeed.
+        let symmetric = xc.norm() <= rem;
+        let slabs = !symmetric
+            && free.iter().all(|&j| {
+                let mut iv = [[-1.0, 1.0]; 3];
+                iv[j] = signed(best_s[j], -1.0, keep);
+                box_below(iv, step.lower)
+            });
         if slabs {
             step.upper = step.lower;
             step.exact = true;
@@ -323,7 +333,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
                     iv[j] = signed(best_s[j], -1.0, keep);
                     iv[k] = signed(best_s[k], -keep, 1.0);
                 }
-                box_max(iv) + rem < top * (1.0 - MARGIN)
+                box_below(iv, top)
             })
         });
         if rest {
@@ -456,22 +466,23 @@ fn search(
             Err(_) => open.extend(top.region.split().into_iter().map(|region| Open { upper: top.upper, region })),
         }
     }
-    if best.lower == f64::NEG_INFINITY {
-        // Nothing could be bounded: the corners give the attained value, there is no bound.
-        for s in SIGNS {
-            let at = full.vertex(s);
-            let v = value(&config(n, trig, at)?);
-            if v > best.lower {
-                best.lower = v;
-                best.at = at;
+    if let Some(t) = open.peek() {
+        if !done(t.upper, best.lower) {
+            // Not certified: the attained value is at least the corners' (the grid's ends).
+            let upper = t.upper;
+            for s in SIGNS {
+                let at = full.vertex(s);
+                let v = value(&config(n, trig, at)?);
+                if v > best.lower {
+                    best.lower = v;
+                    best.at = at;
+                }
             }
+            return Ok(Search { upper: upper.max(best.lower), converged: false, ..best });
         }
-        return Ok(Search { upper: f64::INFINITY, converged: false, ..best });
+        return Ok(Search { upper: t.upper.max(best.lower), converged: true, ..best });
     }
-    match open.peek() {
-        None => Ok(Search { upper: best.lower, converged: true, ..best }),
-        Some(t) => Ok(Search { upper: t.upper.max(best.lower), converged: done(t.upper, best.lower), ..best }),
-    }
+    Ok(Search { upper: best.lower, converged: true, ..best })
 }
 
 /// Follows `value` uphill from `start` inside the box `[-eps, eps]^3` (pattern search along
@@ -529,21 +540,25 @@ impl Maximizer for Certified {
         let trig = Trig::new(n);
         let full = Region { c: [0.0; 3], r: [n.eps; 3] };
         let root = enclose(n, &trig, &full).ok();
+        // Where the root cannot be enclosed, the budget is spent on one measure only: once
+        // that fails the pixel is uncertified, and the others take their corners' values.
+        let budget_after = |s: &Search| if s.converged { self.budget } else { 1 };
         let asin = |s: f64| s.min(1.0).asin();
         let (budget, tol) = (self.budget, self.tol);
-        // Where the maximum was not proven at a point, the lower bound is improved uphill, so
-        // that it is never below any sample of the box near it (the grid's, say).
-        let polish = |s: Search, value: &dyn Fn(&Config) -> f64| if s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
+        // Where the maximum was bounded but not proven at a point, the lower bound is improved
+        // uphill, so that it is never below any sample of the box near it (the grid's, say).
+        let polish = |s: Search, value: &dyn Fn(&Config) -> f64| if s.converged && s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
         let sin_alpha = |c: &Config| c.sin_alpha;
         let a = search(n, &trig, root.as_ref(), budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, &trig, e, r), sin_alpha, asin)?;
         let a = polish(a, &sin_alpha);
-        let twist = |sign: f64, floor: f64| -> Result<Search, LeftAssemblyMode> {
+        let budget = budget_after(&a);
+        let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
             let value = move |c: &Config| sign * c.tau();
             let s = search(n, &trig, root.as_ref(), budget, tol, floor, |e, r| twist_step(n, &trig, e, r, sign), value, |x| x)?;
             Ok(polish(s, &value))
         };
-        let plus = twist(1.0, f64::NEG_INFINITY)?;
-        let minus = twist(-1.0, plus.lower)?;
+        let plus = twist(1.0, f64::NEG_INFINITY, budget)?;
+        let minus = twist(-1.0, plus.lower, budget.min(budget_after(&plus)))?;
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);

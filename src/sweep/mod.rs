@@ -90,6 +90,21 @@ impl Slice {
         self.map(|m| m.beta.value / self.eps)
     }
 
+    /// Relative gap `(upper - lower) / lower` of alpha, for certifying methods (NaN elsewhere).
+    pub fn alpha_gap(&self) -> Vec<f32> {
+        self.map(|m| m.alpha.relative_gap().unwrap_or(f64::NAN))
+    }
+
+    /// Relative gap of beta, for certifying methods (NaN elsewhere).
+    pub fn beta_gap(&self) -> Vec<f32> {
+        self.map(|m| m.beta.relative_gap().unwrap_or(f64::NAN))
+    }
+
+    /// Whether the method gave upper bounds (a certifying method).
+    pub fn has_bounds(&self) -> bool {
+        self.pixels.iter().any(|p| matches!(p, Pixel::Valid(m) if m.certified.is_some()))
+    }
+
     /// The T&T angles of pixel `index` in this slice.
     pub fn tt_at(&self, index: usize) -> Option<TiltTorsion> {
         self.raster.phi_theta_at(index).map(|(phi, theta)| TiltTorsion::new(phi, theta, self.sigma))

@@ -124,8 +124,12 @@ impl SliceStats {
                         gaps_a.extend(m.alpha.relative_gap());
                         gaps_b.extend(m.beta.relative_gap());
                     }
-                    argmax.alpha.add(m.alpha.location);
-                    argmax.beta.add(m.beta.location);
+                    // Where a certifying method could not certify a pixel, where its maximum
+                    // lies is not known: such pixels are left out of the location counts.
+                    if m.certified != Some(false) {
+                        argmax.alpha.add(m.alpha.location);
+                        argmax.beta.add(m.beta.location);
+                    }
                     alphas.push(m.alpha.value.to_degrees());
                     betas.push(m.beta.value.to_degrees());
                     let keep = |w: &mut Option<(usize, Extremum)>, e: &Extremum| {
