@@ -47,3 +47,11 @@ fn default_sweep_corners(bencher: divan::Bencher) {
     let evaluations = run(&p, &Corners);
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Corners));
 }
+
+/// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's).
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn default_sweep_certified(bencher: divan::Bencher) {
+    let p = params(181);
+    let m = rotacc::sweep::Certified::default();
+    bencher.bench(|| run(&p, &m));
+}

@@ -66,7 +66,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
             let tt = cert.tt_at(i).unwrap();
             let n = nominal_at(tt, p.eps, p.mode).unwrap();
             let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
-            let mut check = |dq: [f64; 3]| {
+            let check = |dq: [f64; 3]| {
                 let (a, b) = n.error_at(&dq).unwrap();
                 assert!(a <= ua * (1.0 + 1e-12), "alpha {a:e} above its bound {ua:e} at {dq:?}");
                 assert!(b <= ub * (1.0 + 1e-12), "beta {b:e} above its bound {ub:e} at {dq:?}");

@@ -369,9 +369,9 @@ fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f6
     let upper = sign * cc.tau() + (0..3).map(|j| grad[j].abs() * region.r[j]).sum::<f64>() + 0.5 * e.ht * sr * sr;
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
-    for j in 0..3 {
-        if region.r[j] > 0.0 && grad[j].abs() > slack {
-            reduced.c[j] += grad[j].signum() * region.r[j];
+    for (j, g) in grad.iter().enumerate() {
+        if region.r[j] > 0.0 && g.abs() > slack {
+            reduced.c[j] += g.signum() * region.r[j];
             reduced.r[j] = 0.0;
         }
     }
