@@ -11,6 +11,7 @@
 pub mod agile_eye;
 pub mod cli;
 pub mod error;
+pub mod euler;
 pub mod pose;
 pub mod record;
 pub mod rotation;

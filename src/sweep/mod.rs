@@ -6,6 +6,7 @@
 //! order, so results are bitwise identical for any thread count.
 
 pub mod certified;
+pub mod compare;
 pub mod method;
 pub mod raster;
 pub mod stats;

@@ -1,0 +1,107 @@
+//! The paper's argument, measured on the sweep's own pixels: per-angle Euler errors in two
+//! base frames (they differ), the error pair in the same two frames (it does not), and the
+//! single bi-invariant rotation angle with how much of it is tilt.
+//!
+//! Every measure here is, to first order, the absolute value or the norm of a linear map of
+//! the joint errors, so its maximum over the box is at a corner; the comparison therefore
+//! evaluates the 8 corners of each pixel's box (the certified method confirms corner maxima
+//! for alpha and beta at eps = 0.01 deg).
+
+use super::{Pixel, Raster, SweepParams, nominal_at};
+use crate::agile_eye::dk::solve_platform_axes;
+use crate::agile_eye::{camera_axis, intermediate_axis, rotation_from_platform_axes, tt_frame};
+use crate::euler::{Convention, angle_errors};
+use crate::rotation_error::rotation_angle;
+use crate::tilt_torsion::TiltTorsion;
+use nalgebra::{Matrix3, Rotation3};
+use rayon::prelude::*;
+
+/// The two base frames compared: the robot's own and the T&T frame `Q`.
+pub const FRAMES: [&str; 2] = ["robot_base", "tt_base"];
+
+/// The maxima over the box of one pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompareMax {
+    /// Largest per-angle Euler error, radians: `[convention][frame][angle]` (conventions as
+    /// [`Convention::ALL`], frames as [`FRAMES`]).
+    pub euler: [[[f64; 3]; 2]; 2],
+    /// Largest alpha and beta computed from the orientations as seen in each frame, radians:
+    /// `[frame][0 = alpha, 1 = beta]`.
+    pub pair: [[f64; 2]; 2],
+    /// Largest bi-invariant rotation angle, radians.
+    pub rotation_angle: f64,
+    /// `alpha^2 / (alpha^2 + beta^2)` at the corner of the largest rotation angle: the share
+    /// of the rotation that is tilt of the axis (the rest is torsion about it).
+    pub tilt_share: f64,
+}
+
+/// One slice of the comparison, row-major like [`super::Slice`]; `None` outside the disc
+/// and where a pose is singular.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareSlice {
+    pub sigma_deg: f64,
+    pub raster: Raster,
+    pub pixels: Vec<Option<CompareMax>>,
+}
+
+impl CompareSlice {
+    /// A map of one quantity, degrees unless `f` says otherwise, NaN where undefined.
+    pub fn map(&self, f: impl Fn(&CompareMax) -> f64) -> Vec<f32> {
+        self.pixels.iter().map(|p| p.as_ref().map_or(f32::NAN, |m| f(m) as f32)).collect()
+    }
+}
+
+/// The comparison at the nominal pose `tt`, over the corners of the box `+-eps`.
+pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingMode) -> Option<CompareMax> {
+    let n = nominal_at(tt, eps, mode)?;
+    let r0 = rotation_from_platform_axes(&n.v0);
+    let frames: [Matrix3<f64>; 2] = [Matrix3::identity(), tt_frame().matrix().transpose()];
+    let seen = |g: &Matrix3<f64>, r: &Rotation3<f64>| g * r.matrix();
+    let e0: [[[f64; 3]; 2]; 2] = Convention::ALL.map(|c| frames.map(|g| c.angles(&seen(&g, &r0))));
+    let ee = camera_axis();
+    let mut out = CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
+    for k in 0..8 {
+        let d = [0, 1, 2].map(|i| if k >> i & 1 == 1 { eps } else { -eps });
+        let w = [0, 1, 2].map(|i| intermediate_axis(i, n.q0[i] + d[i]));
+        let (v, _) = solve_platform_axes(&w, &n.signs)?;
+        let r1 = rotation_from_platform_axes(&v);
+        for (ci, c) in Convention::ALL.iter().enumerate() {
+            for (fi, g) in frames.iter().enumerate() {
+                let errs = angle_errors(&e0[ci][fi], &c.angles(&seen(g, &r1)));
+                for a in 0..3 {
+                    out.euler[ci][fi][a] = out.euler[ci][fi][a].max(errs[a]);
+                }
+            }
+        }
+        let mut robot_pair = None;
+        for (fi, g) in frames.iter().enumerate() {
+            let p = ee.error_pair(&Rotation3::from_matrix_unchecked(seen(g, &r0)), &Rotation3::from_matrix_unchecked(seen(g, &r1)));
+            out.pair[fi][0] = out.pair[fi][0].max(p.alpha);
+            out.pair[fi][1] = out.pair[fi][1].max(p.beta);
+            robot_pair.get_or_insert(p);
+        }
+        let theta = rotation_angle(&r0, &r1);
+        if theta > out.rotation_angle {
+            out.rotation_angle = theta;
+            let p = robot_pair.expect("two frames");
+            out.tilt_share = p.alpha * p.alpha / (p.alpha * p.alpha + p.beta * p.beta);
+        }
+    }
+    Some(out)
+}
+
+/// The comparison over one slice, pixels in parallel; `valid` marks the sweep's valid
+/// pixels, so that both cover the same ones.
+pub fn compare_slice(params: &SweepParams, sigma_deg: f64, sweep_pixels: &[Pixel]) -> CompareSlice {
+    let raster = params.raster;
+    let sigma = sigma_deg.to_radians();
+    let pixels = (0..raster.len())
+        .into_par_iter()
+        .with_min_len(8)
+        .map(|index| match (raster.phi_theta_at(index), &sweep_pixels[index]) {
+            (Some((phi, theta)), Pixel::Valid(_)) => compare_pixel(TiltTorsion::new(phi, theta, sigma), params.eps, params.mode),
+            _ => None,
+        })
+        .collect();
+    CompareSlice { sigma_deg, raster, pixels }
+}

@@ -1,0 +1,62 @@
+//! The paper's argument as tests on the sweep's pixels: Euler-angle errors change with the
+//! base frame, the error pair does not, and the single angle lies between max(alpha, beta)
+//! and alpha + beta.
+
+use rotacc::agile_eye::WorkingMode;
+use rotacc::sweep::compare::compare_slice;
+use rotacc::sweep::{Corners, Pixel, Raster, SweepParams, sweep_slice};
+
+fn params() -> SweepParams {
+    SweepParams {
+        sigmas_deg: vec![0.0, 30.0, 60.0, 90.0, 120.0],
+        raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
+        eps: 0.01f64.to_radians(),
+        mode: WorkingMode::HOME,
+    }
+}
+
+#[test]
+fn euler_errors_depend_on_the_frame_and_the_pair_does_not() {
+    let p = params();
+    let mut largest_euler_change = [0f64; 2];
+    let mut compared = 0;
+    for &sigma in &p.sigmas_deg {
+        let sweep = sweep_slice(&p, sigma, &Corners, &|_| {});
+        let cmp = compare_slice(&p, sigma, &sweep.pixels);
+        for (px, c) in sweep.pixels.iter().zip(&cmp.pixels) {
+            let (Pixel::Valid(m), Some(c)) = (px, c) else { continue };
+            compared += 1;
+            for conv in 0..2 {
+                for a in 0..3 {
+                    let (x, y) = (c.euler[conv][0][a], c.euler[conv][1][a]);
+                    largest_euler_change[conv] = largest_euler_change[conv].max((x - y).abs() / x.max(y));
+                }
+            }
+            for k in 0..2 {
+                let (x, y) = (c.pair[0][k], c.pair[1][k]);
+                assert!((x - y).abs() <= 1e-12 * x.max(y), "pair differs between frames: {x:e} vs {y:e}");
+            }
+            // The same maxima as the sweep's corners method (another formula: rounding only).
+            assert!((c.pair[0][0] - m.alpha.value).abs() <= 1e-9 * m.alpha.value, "{:e} vs {:e}", c.pair[0][0], m.alpha.value);
+            assert!((c.pair[0][1] - m.beta.value).abs() <= 1e-9 * m.beta.value, "{:e} vs {:e}", c.pair[0][1], m.beta.value);
+        }
+    }
+    assert!(compared > 3000, "{compared} pixels compared");
+    for (conv, change) in ["ZYX", "ZYZ"].iter().zip(largest_euler_change) {
+        assert!(change > 0.1, "{conv} Euler errors change by at most {change} between frames");
+    }
+}
+
+#[test]
+fn single_angle_lies_between_the_larger_of_the_pair_and_their_sum() {
+    let p = params();
+    for &sigma in &p.sigmas_deg {
+        let sweep = sweep_slice(&p, sigma, &Corners, &|_| {});
+        for c in compare_slice(&p, sigma, &sweep.pixels).pixels.iter().flatten() {
+            let (a, b) = (c.pair[0][0], c.pair[0][1]);
+            assert!(c.rotation_angle >= a.max(b) * (1.0 - 1e-12), "{} < max({a}, {b})", c.rotation_angle);
+            assert!(c.rotation_angle <= (a + b) * (1.0 + 1e-12), "{} > {a} + {b}", c.rotation_angle);
+            assert!((0.0..=1.0).contains(&c.tilt_share));
+        }
+    }
+}
