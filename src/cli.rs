@@ -69,6 +69,10 @@ pub struct SweepArgs {
     /// Working mode of the whole map: three signs, leg 1 first (home is +++).
     #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
     pub mode: WorkingMode,
+    /// Also compare, on the same pixels, per-angle Euler errors (ZYX, ZYZ) in two base frames,
+    /// the error pair in both, and the single rotation angle (recording entities `compare/...`).
+    #[arg(long)]
+    pub compare: bool,
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub threads: Option<u16>,

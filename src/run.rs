@@ -261,7 +261,7 @@ fn open_recording(args: &SweepArgs, params: &Parameters) -> Result<Option<Record
     let rec = rerun::RecordingStreamBuilder::new(record::APP_ID)
         .recording_id(id)
         .batcher_config(rerun::log::ChunkBatcherConfig::NEVER)
-        .with_blueprint(record::blueprint(args.method == MethodArg::Certified))
+        .with_blueprint(record::blueprint(args.method == MethodArg::Certified, args.compare))
         .set_sinks(sinks)
         .context("cannot open the recording")?;
     rec.set_log_time_enabled(false);
@@ -327,6 +327,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         let stats = slice.stats();
         if let Some(r) = &recording {
             record::log_slice(&r.rec, &layout, &slice, &stats, args.mode)?;
+            if args.compare {
+                let cmp = pool.install(|| crate::sweep::compare::compare_slice(&sweep_params, sigma, &slice.pixels));
+                record::log_compare(&r.rec, &layout, &cmp)?;
+            }
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             r.rec.flush_blocking().context("cannot write the recording")?;
         }

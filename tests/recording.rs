@@ -208,3 +208,30 @@ fn certified_recording_has_gap_maps_within_tolerance() {
         assert!(gaps.values().flatten().filter(|g| g.is_finite()).count() > 1000);
     }
 }
+
+#[test]
+fn compare_recording_has_the_documented_entities() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.rrd");
+    record_with(&path, &["--compare"]);
+    let (chunks, _) = decode(&path);
+    let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    let euler: Vec<&String> = entities.iter().filter(|e| e.starts_with("/compare/") && e.contains("euler")).collect();
+    assert_eq!(euler.len(), 2 * 3 * 3, "{euler:?}");
+    for e in ["/compare/rotation_angle_max_deg", "/compare/tilt_share", "/compare/notes", "/compare/pair/difference/alpha_deg"] {
+        assert!(entities.contains(e), "{e} missing");
+    }
+    // The pair seen in the T&T frame equals the main map; the difference map is zero to rounding.
+    let main = depth_maps(&chunks, "/maps/alpha_max_deg");
+    let tt = depth_maps(&chunks, "/compare/pair/tt_base/alpha_max_deg");
+    let diff = depth_maps(&chunks, "/compare/pair/difference/alpha_deg");
+    for sigma in [0, 120] {
+        for ((m, t), d) in main[&sigma].iter().zip(&tt[&sigma]).zip(&diff[&sigma]) {
+            assert_eq!(m.is_finite(), t.is_finite());
+            if m.is_finite() {
+                assert!((m - t).abs() <= 1e-6 * m, "{m} vs {t}");
+                assert!(*d <= 1e-12 * m, "difference {d} at {m}");
+            }
+        }
+    }
+}

@@ -17,6 +17,9 @@
 //! | `robot/nominal/*`, `robot/actual/*` | `LineStrips3D`, `Arrows3D` | per slice (worst-alpha pixel) |
 //! | `home/robot/*` | `LineStrips3D`, `Arrows3D` | static |
 //! | `stats/alpha_max_deg/{max,mean}`, `stats/beta_max_deg/{max,mean}`, `stats/singular_pixels`, `stats/uncertified_pixels` | `Scalars` | per slice |
+//! | `compare/euler_{zyx,zyz}/{robot_base,tt_base,difference}/angle{1,2,3}_deg` | `DepthImage` f32, max per-angle Euler error, degrees (`--compare`) | per slice |
+//! | `compare/pair/{tt_base/*_max_deg,difference/*_deg}`, `compare/rotation_angle_max_deg`, `compare/tilt_share` | `DepthImage` f32 (`--compare`) | per slice |
+//! | `compare/notes` | `TextDocument` markdown with this slice's numbers (`--compare`) | per slice |
 //! | `notes/about`, `notes/slice` | `TextDocument` markdown | static / per slice |
 //!
 //! Timeline: `sigma_deg` (sequence, whole degrees).
@@ -25,6 +28,8 @@ pub mod colormap;
 pub mod geometry;
 
 use crate::agile_eye::{WorkingMode, orientation_from_tt};
+use crate::euler::Convention;
+use crate::sweep::compare::CompareSlice;
 use crate::sweep::{Pixel, Raster, Slice, SliceStats};
 use geometry::RobotDrawing;
 use rerun::RecordingStream;
@@ -363,18 +368,59 @@ pub fn slice_markdown(s: &SliceStats) -> String {
 }
 
 fn map_view(name: &str, map: &str) -> Spatial2DView {
-    Spatial2DView::new(name).with_origin("/").with_contents([
-        format!("+ /maps/{map}"),
+    overlay_view(name, &format!("/maps/{map}"), true)
+}
+
+/// A 2D view of one map with the polar frame, the mask and the singularities over it, and
+/// the colour legend where the map uses the shared degree scale.
+fn overlay_view(name: &str, entity: &str, legend: bool) -> Spatial2DView {
+    let mut contents = vec![
+        format!("+ {entity}"),
         "+ /maps/mask".to_owned(),
         "+ /polar/**".to_owned(),
         "+ /singularities/slice/**".to_owned(),
-        "+ /legend/**".to_owned(),
-    ])
+    ];
+    if legend {
+        contents.push("+ /legend/**".to_owned());
+    }
+    Spatial2DView::new(name).with_origin("/").with_contents(contents)
+}
+
+/// The comparison's tabs: one grid per Euler convention (angles by row; robot frame, T&T
+/// frame and their difference by column), and one for the pair and the single angle.
+fn compare_tabs() -> Vec<rerun::blueprint::ContainerLike> {
+    let mut tabs: Vec<rerun::blueprint::ContainerLike> = Vec::new();
+    for conv in Convention::ALL {
+        let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
+        for a in 1..=3 {
+            for (frame, label) in [("robot_base", "robot base frame"), ("tt_base", "T&T base frame"), ("difference", "|difference|")] {
+                let path = format!("/compare/euler_{}/{frame}/angle{a}_deg", conv.name());
+                views.push(overlay_view(&format!("{} angle {a} error, {label}", conv.name().to_uppercase()), &path, true).into());
+            }
+        }
+        tabs.push(
+            rerun::blueprint::Grid::new(views)
+                .with_grid_columns(3)
+                .with_name(format!("{} Euler errors in two frames", conv.name().to_uppercase()))
+                .into(),
+        );
+    }
+    let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
+    for (m, greek) in [("alpha", "α"), ("beta", "β")] {
+        views.push(map_view(&format!("{greek} max, robot base frame"), &format!("{m}_max_deg")).into());
+        views.push(overlay_view(&format!("{greek} max, T&T base frame"), &format!("/compare/pair/tt_base/{m}_max_deg"), true).into());
+        views.push(overlay_view(&format!("{greek} |difference| (zero)"), &format!("/compare/pair/difference/{m}_deg"), true).into());
+    }
+    views.push(overlay_view("single rotation angle max (deg)", "/compare/rotation_angle_max_deg", true).into());
+    views.push(overlay_view("tilt share α²/(α²+β²) (0 to 1)", "/compare/tilt_share", false).into());
+    views.push(TextDocumentView::new("What the comparison shows").with_origin("/compare/notes").into());
+    tabs.push(rerun::blueprint::Grid::new(views).with_grid_columns(3).with_name("Error pair vs frames, single angle").into());
+    tabs
 }
 
 /// The layout: alpha and beta maps (with tabs for amplification and argmax), the robot,
 /// the T&T singularity space, the statistics and the notes.
-pub fn blueprint(with_gaps: bool) -> Blueprint {
+pub fn blueprint(with_gaps: bool, with_compare: bool) -> Blueprint {
     let argmax_view = |name: &str, m: &str| {
         Spatial2DView::new(name).with_origin("/").with_contents([
             format!("+ /maps/argmax/{m}"),
@@ -418,7 +464,15 @@ pub fn blueprint(with_gaps: bool) -> Blueprint {
         ])
         .into(),
     ]);
-    Blueprint::new(Horizontal::new([alpha.into(), beta.into(), right.into()]).with_column_shares([1.0f32, 1.0, 0.8]))
+    let main = Horizontal::new([alpha.into(), beta.into(), right.into()]).with_column_shares([1.0f32, 1.0, 0.8]);
+    let root: rerun::blueprint::ContainerLike = if with_compare {
+        let mut tabs = vec![main.with_name("Accuracy maps").into()];
+        tabs.extend(compare_tabs());
+        Tabs::new(tabs).into()
+    } else {
+        main.into()
+    };
+    Blueprint::new(root)
         .with_auto_views(false)
         .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
 }
@@ -456,5 +510,78 @@ pub fn about_markdown(params_md: &str, layout: &Layout) -> String {
              Pixels whose gap could not be closed to {tol:e} within the budget (next to singularities) are counted as \
              uncertified (`stats/uncertified_pixels`) and show a gap above the scale; their argmax class is left blank.\n"
         )),
+    )
+}
+
+/// The comparison of one slice, at the current time.
+pub fn log_compare(rec: &RecordingStream, layout: &Layout, cmp: &CompareSlice) -> rerun::RecordingStreamResult<()> {
+    let p = layout.raster.pixels;
+    let deg = |x: f64| x.to_degrees();
+    for (ci, conv) in Convention::ALL.iter().enumerate() {
+        for a in 0..3 {
+            for (fi, frame) in crate::sweep::compare::FRAMES.iter().enumerate() {
+                let map = cmp.map(|m| deg(m.euler[ci][fi][a]));
+                rec.log(format!("compare/euler_{}/{frame}/angle{}_deg", conv.name(), a + 1), &depth_image(&map, p, layout.color_max_deg))?;
+            }
+            let diff = cmp.map(|m| deg((m.euler[ci][0][a] - m.euler[ci][1][a]).abs()));
+            rec.log(format!("compare/euler_{}/difference/angle{}_deg", conv.name(), a + 1), &depth_image(&diff, p, layout.color_max_deg))?;
+        }
+    }
+    for (k, m) in ["alpha", "beta"].iter().enumerate() {
+        rec.log(format!("compare/pair/tt_base/{m}_max_deg"), &depth_image(&cmp.map(|c| deg(c.pair[1][k])), p, layout.color_max_deg))?;
+        let diff = cmp.map(|c| deg((c.pair[0][k] - c.pair[1][k]).abs()));
+        rec.log(format!("compare/pair/difference/{m}_deg"), &depth_image(&diff, p, layout.color_max_deg))?;
+    }
+    rec.log("compare/rotation_angle_max_deg", &depth_image(&cmp.map(|c| deg(c.rotation_angle)), p, layout.color_max_deg))?;
+    rec.log("compare/tilt_share", &depth_image(&cmp.map(|c| c.tilt_share), p, 1.0))?;
+    rec.log("compare/notes", &rerun::TextDocument::from_markdown(compare_markdown(cmp)))?;
+    Ok(())
+}
+
+/// What the comparison of one slice shows, with its numbers.
+pub fn compare_markdown(cmp: &CompareSlice) -> String {
+    let valid: Vec<&crate::sweep::compare::CompareMax> = cmp.pixels.iter().flatten().collect();
+    let max_of = |f: &dyn Fn(&crate::sweep::compare::CompareMax) -> f64| valid.iter().map(|m| f(m)).fold(0.0, f64::max);
+    let mut rows = String::new();
+    for (ci, conv) in Convention::ALL.iter().enumerate() {
+        for a in 0..3 {
+            let change = max_of(&|m| {
+                let (x, y) = (m.euler[ci][0][a], m.euler[ci][1][a]);
+                (x - y).abs() / x.max(y)
+            });
+            let pixels_10 = valid
+                .iter()
+                .filter(|m| {
+                    let (x, y) = (m.euler[ci][0][a], m.euler[ci][1][a]);
+                    (x - y).abs() > 0.1 * x.max(y)
+                })
+                .count();
+            rows += &format!(
+                "| {} angle {} | {:.4} | {:.4} | {:.0} % | {} |\n",
+                conv.name().to_uppercase(),
+                a + 1,
+                max_of(&|m| m.euler[ci][0][a]).to_degrees(),
+                max_of(&|m| m.euler[ci][1][a]).to_degrees(),
+                100.0 * change,
+                pixels_10
+            );
+        }
+    }
+    let pair_change = max_of(&|m| (0..2).map(|k| (m.pair[0][k] - m.pair[1][k]).abs() / m.pair[0][k].max(m.pair[1][k])).fold(0.0, f64::max));
+    let mean_share = valid.iter().map(|m| m.tilt_share).sum::<f64>() / valid.len().max(1) as f64;
+    format!(
+        "## Euler angles against the error pair, σ = {}°\n\n\
+         The same joint errors, the same poses: only the base frame in which the orientations are written changes \
+         (the robot's own base frame, or the T&T frame whose z axis is the camera's rest axis).\n\n\
+         | Euler angle | max error, robot frame (deg) | max error, T&T frame (deg) | largest change between frames | pixels changing > 10 % |\n\
+         |---|---|---|---|---|\n{rows}\n\
+         The error pair computed from the orientations written in either frame: largest relative difference \
+         {pair_change:.1e} over {} pixels (rounding). Euler-angle errors are not a property of the robot; α and β are.\n\n\
+         The single bi-invariant rotation angle reaches {:.4}° at most; on average {:.0} % of its square is tilt of the \
+         camera axis (α²/(α²+β²) at its worst corner), the rest torsion about it, which an axisymmetric tool may not care about.\n",
+        cmp.sigma_deg,
+        valid.len(),
+        max_of(&|m| m.rotation_angle).to_degrees(),
+        100.0 * mean_share,
     )
 }

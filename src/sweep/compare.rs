@@ -11,7 +11,7 @@ use super::{Pixel, Raster, SweepParams, nominal_at};
 use crate::agile_eye::dk::solve_platform_axes;
 use crate::agile_eye::{camera_axis, intermediate_axis, rotation_from_platform_axes, tt_frame};
 use crate::euler::{Convention, angle_errors};
-use crate::rotation_error::rotation_angle;
+use crate::rotation_error::{ErrorPair, rotation_angle};
 use crate::tilt_torsion::TiltTorsion;
 use nalgebra::{Matrix3, Rotation3};
 use rayon::prelude::*;
@@ -33,6 +33,23 @@ pub struct CompareMax {
     /// `alpha^2 / (alpha^2 + beta^2)` at the corner of the largest rotation angle: the share
     /// of the rotation that is tilt of the axis (the rest is torsion about it).
     pub tilt_share: f64,
+}
+
+/// The error pair of `r0 -> r1` computed from the orientations as written in the frame `g`
+/// (`g^T r`). The relative rotation is formed as `E = I + (g^T r0)^T g^T (r1 - r0)`: the
+/// difference `r1 - r0` is small and exact to its own precision, so `E - I` keeps full
+/// relative accuracy in either frame (a product of the two rounded matrices would not, for
+/// errors of 1e-4 rad).
+fn pair_seen_in(g: &Matrix3<f64>, r0: &Rotation3<f64>, r1: &Rotation3<f64>, axis: &nalgebra::Vector3<f64>) -> ErrorPair {
+    let r0g = g * r0.matrix();
+    let dg = g * (r1.matrix() - r0.matrix());
+    let e = r0g.transpose() * dg; // E - I
+    // Scaled quaternion of E: (1 + tr E, axial vector of E - E^T) = (4 + tr e, ...).
+    let w = 4.0 + e.trace();
+    let s = nalgebra::Vector3::new(e[(2, 1)] - e[(1, 2)], e[(0, 2)] - e[(2, 0)], e[(1, 0)] - e[(0, 1)]);
+    let t = s.dot(axis);
+    let p = s.cross(axis).norm();
+    ErrorPair { alpha: 2.0 * p.atan2(t.hypot(w)), beta: 2.0 * t.abs().atan2(w) }
 }
 
 /// One slice of the comparison, row-major like [`super::Slice`]; `None` outside the disc
@@ -58,7 +75,7 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
     let frames: [Matrix3<f64>; 2] = [Matrix3::identity(), tt_frame().matrix().transpose()];
     let seen = |g: &Matrix3<f64>, r: &Rotation3<f64>| g * r.matrix();
     let e0: [[[f64; 3]; 2]; 2] = Convention::ALL.map(|c| frames.map(|g| c.angles(&seen(&g, &r0))));
-    let ee = camera_axis();
+    let axis = camera_axis().axis().into_inner();
     let mut out = CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
     for k in 0..8 {
         let d = [0, 1, 2].map(|i| if k >> i & 1 == 1 { eps } else { -eps });
@@ -75,7 +92,7 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
         }
         let mut robot_pair = None;
         for (fi, g) in frames.iter().enumerate() {
-            let p = ee.error_pair(&Rotation3::from_matrix_unchecked(seen(g, &r0)), &Rotation3::from_matrix_unchecked(seen(g, &r1)));
+            let p = pair_seen_in(g, &r0, &r1, &axis);
             out.pair[fi][0] = out.pair[fi][0].max(p.alpha);
             out.pair[fi][1] = out.pair[fi][1].max(p.beta);
             robot_pair.get_or_insert(p);
