@@ -66,9 +66,10 @@ pub struct SweepArgs {
     /// then reported uncertified).
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     pub budget: u32,
-    /// Working mode of the whole map: three signs, leg 1 first (home is +++).
-    #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
-    pub mode: WorkingMode,
+    /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
+    /// map set per working mode under `modes/<label>/` (and `+++` in `maps/`).
+    #[arg(long, default_value = "+++", value_parser = parse_modes, allow_hyphen_values = true)]
+    pub mode: Modes,
     /// Also compare, on the same pixels, per-angle Euler errors (ZYX, ZYZ) in two base frames,
     /// the error pair in both, and the single rotation angle (recording entities `compare/...`).
     #[arg(long)]
@@ -219,6 +220,36 @@ fn parse_samples(s: &str) -> Result<usize, String> {
         return Err(format!("samples must be in [2, {MAX_SAMPLES}], got {n}"));
     }
     Ok(n)
+}
+
+/// One working mode, or all eight.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Modes {
+    One(WorkingMode),
+    All,
+}
+
+impl Modes {
+    /// The mode of the main maps: the one given, or `+++` for `all`.
+    pub fn main(self) -> WorkingMode {
+        match self {
+            Modes::One(m) => m,
+            Modes::All => WorkingMode::HOME,
+        }
+    }
+}
+
+impl std::fmt::Display for Modes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Modes::One(m) => write!(f, "{m}"),
+            Modes::All => f.write_str("all"),
+        }
+    }
+}
+
+fn parse_modes(s: &str) -> Result<Modes, String> {
+    if s == "all" { Ok(Modes::All) } else { parse_mode(s).map(Modes::One) }
 }
 
 fn parse_mode(s: &str) -> Result<WorkingMode, String> {

@@ -298,7 +298,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         sigmas_deg: args.sigma.0.iter().map(|&s| s as f64).collect(),
         raster,
         eps: args.eps.to_radians(),
-        mode: args.mode,
+        mode: args.mode.main(),
     };
     let layout = Layout {
         raster,
@@ -326,7 +326,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         let wall_s = start.elapsed().as_secs_f64();
         let stats = slice.stats();
         if let Some(r) = &recording {
-            record::log_slice(&r.rec, &layout, &slice, &stats, args.mode)?;
+            record::log_slice(&r.rec, &layout, &slice, &stats, args.mode.main())?;
             if args.compare {
                 let cmp = pool.install(|| crate::sweep::compare::compare_slice(&sweep_params, sigma, &slice.pixels));
                 record::log_compare(&r.rec, &layout, &cmp)?;

@@ -58,6 +58,21 @@ impl WorkingMode {
         if self.minus.count_ones().is_multiple_of(2) { 1.0 } else { -1.0 }
     }
 
+    /// The mode of the configuration turned by the robot's three-fold symmetry (the rotation
+    /// by 120 deg about (1,1,1), which takes leg i to leg i+1): `eps'_{i+1} = eps_i`, so
+    /// `"abc"` becomes `"cab"`. In T&T angles that symmetry is `phi -> phi + 120 deg`.
+    ///
+    /// ```
+    /// use rotacc::agile_eye::WorkingMode;
+    /// let m: WorkingMode = "+--".parse().unwrap();
+    /// assert_eq!(m.rotated().to_string(), "-+-");
+    /// assert_eq!(WorkingMode::HOME.rotated(), WorkingMode::HOME);
+    /// ```
+    pub fn rotated(self) -> WorkingMode {
+        let plus = [0, 1, 2].map(|i| self.sign(i) > 0.0);
+        WorkingMode::from_plus([plus[2], plus[0], plus[1]])
+    }
+
     /// Index in [`WorkingMode::all`].
     pub fn index(self) -> usize {
         self.minus as usize

@@ -9,6 +9,7 @@ pub mod certified;
 pub mod compare;
 pub mod method;
 pub mod raster;
+pub mod symmetry;
 pub mod stats;
 
 pub use certified::Certified;
