@@ -2,7 +2,7 @@
 //! Outputs are written to a temporary file beside the target and renamed when complete, so
 //! a failed or interrupted run never truncates or clobbers an earlier result.
 
-use crate::cli::{MethodArg, PoseArgs, SweepArgs};
+use crate::cli::{MethodArg, Modes, PoseArgs, SweepArgs};
 use crate::pose::PoseReport;
 use crate::record::{self, Layout};
 use crate::sweep::{Certified, Corners, Grid, Maximizer, Raster, SliceStats, SweepParams, sweep_slice};
@@ -261,7 +261,7 @@ fn open_recording(args: &SweepArgs, params: &Parameters) -> Result<Option<Record
     let rec = rerun::RecordingStreamBuilder::new(record::APP_ID)
         .recording_id(id)
         .batcher_config(rerun::log::ChunkBatcherConfig::NEVER)
-        .with_blueprint(record::blueprint(args.method == MethodArg::Certified, args.compare))
+        .with_blueprint(record::blueprint(args.method == MethodArg::Certified, args.compare, args.mode == Modes::All))
         .set_sinks(sinks)
         .context("cannot open the recording")?;
     rec.set_log_time_enabled(false);
@@ -331,6 +331,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
                 let cmp = pool.install(|| crate::sweep::compare::compare_slice(&sweep_params, sigma, &slice.pixels));
                 record::log_compare(&r.rec, &layout, &cmp)?;
             }
+            if args.mode == Modes::All {
+                log_all_modes(&r.rec, &layout, &pool, &sweep_params, sigma, &slice, method.as_ref())?;
+            }
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             r.rec.flush_blocking().context("cannot write the recording")?;
         }
@@ -358,6 +361,34 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             let _ = writeln!(out, "wrote {}", args.output.display());
         }
     }
+    Ok(())
+}
+
+/// `--mode all`: the maps of every working mode for one slice, and the note with how much
+/// they differ and how they meet the robot's symmetries.
+fn log_all_modes(
+    rec: &rerun::RecordingStream,
+    layout: &Layout,
+    pool: &rayon::ThreadPool,
+    params: &SweepParams,
+    sigma_deg: f64,
+    main: &crate::sweep::Slice,
+    method: &dyn Maximizer,
+) -> Result<()> {
+    let (ma, mb) = (main.alpha_max_deg(), main.beta_max_deg());
+    let mut across: f64 = 0.0;
+    for mode in crate::agile_eye::WorkingMode::all() {
+        let slice = pool.install(|| sweep_slice(&SweepParams { mode, ..params.clone() }, sigma_deg, method, &|_| {}));
+        for (x, y) in slice.alpha_max_deg().iter().zip(&ma).chain(slice.beta_max_deg().iter().zip(&mb)) {
+            if x.is_finite() && y.is_finite() {
+                across = across.max(((x - y).abs() / x.max(*y)) as f64);
+            }
+        }
+        record::log_mode_maps(rec, layout, mode, &slice)?;
+    }
+    let poses: Vec<(f64, f64)> = (0..40).map(|k| (0.37 + 0.71 * k as f64, layout.raster.theta_max * (0.05 + 0.023 * k as f64))).collect();
+    let check = pool.install(|| crate::sweep::symmetry::check(&poses, sigma_deg.to_radians(), params.eps, params.mode, method));
+    rec.log("modes/notes", &rerun::TextDocument::from_markdown(record::modes_markdown(sigma_deg, across, &check)))?;
     Ok(())
 }
 

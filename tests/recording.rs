@@ -235,3 +235,27 @@ fn compare_recording_has_the_documented_entities() {
         }
     }
 }
+
+#[test]
+fn all_modes_recording_has_one_map_set_per_mode() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.rrd");
+    record_with(&path, &["--mode", "all"]);
+    let (chunks, _) = decode(&path);
+    let main = depth_maps(&chunks, "/maps/beta_max_deg");
+    for mode in rotacc::agile_eye::WorkingMode::all() {
+        let entity = rotacc::record::mode_path(mode, "beta_max_deg").to_string();
+        let maps = depth_maps(&chunks, &entity);
+        assert_eq!(maps.len(), 2, "{entity}");
+        // The same map for every working mode (see src/sweep/symmetry.rs), to f32 rounding.
+        for (sigma, px) in &maps {
+            for (x, y) in px.iter().zip(&main[sigma]) {
+                assert_eq!(x.is_finite(), y.is_finite());
+                if x.is_finite() {
+                    assert!((x - y).abs() <= 1e-6 * x.abs().max(y.abs()), "{entity}: {x} vs {y}");
+                }
+            }
+        }
+    }
+    assert!(chunks.iter().any(|c| c.entity_path().to_string() == "/modes/notes"));
+}

@@ -386,6 +386,24 @@ fn overlay_view(name: &str, entity: &str, legend: bool) -> Spatial2DView {
     Spatial2DView::new(name).with_origin("/").with_contents(contents)
 }
 
+/// The entity path of one working mode's map: `modes/<label>/<name>` (the label's `+` is
+/// escaped in the path's string form, `modes/\+-\+/...`).
+pub fn mode_path(mode: WorkingMode, name: &str) -> rerun::EntityPath {
+    rerun::EntityPath::new(vec!["modes".into(), mode.to_string().into(), name.into()])
+}
+
+/// One tab with the alpha and beta maps of the eight working modes, and the note.
+fn modes_tab() -> rerun::blueprint::ContainerLike {
+    let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
+    for (m, greek) in [("alpha_max_deg", "α"), ("beta_max_deg", "β")] {
+        for mode in WorkingMode::all() {
+            views.push(overlay_view(&format!("{greek} max, mode {mode}"), &mode_path(mode, m).to_string(), true).into());
+        }
+    }
+    views.push(TextDocumentView::new("What the working modes show").with_origin("/modes/notes").into());
+    rerun::blueprint::Grid::new(views).with_grid_columns(4).with_name("Working modes").into()
+}
+
 /// The comparison's tabs: one grid per Euler convention (angles by row; robot frame, T&T
 /// frame and their difference by column), and one for the pair and the single angle.
 fn compare_tabs() -> Vec<rerun::blueprint::ContainerLike> {
@@ -420,7 +438,7 @@ fn compare_tabs() -> Vec<rerun::blueprint::ContainerLike> {
 
 /// The layout: alpha and beta maps (with tabs for amplification and argmax), the robot,
 /// the T&T singularity space, the statistics and the notes.
-pub fn blueprint(with_gaps: bool, with_compare: bool) -> Blueprint {
+pub fn blueprint(with_gaps: bool, with_compare: bool, with_modes: bool) -> Blueprint {
     let argmax_view = |name: &str, m: &str| {
         Spatial2DView::new(name).with_origin("/").with_contents([
             format!("+ /maps/argmax/{m}"),
@@ -465,9 +483,14 @@ pub fn blueprint(with_gaps: bool, with_compare: bool) -> Blueprint {
         .into(),
     ]);
     let main = Horizontal::new([alpha.into(), beta.into(), right.into()]).with_column_shares([1.0f32, 1.0, 0.8]);
-    let root: rerun::blueprint::ContainerLike = if with_compare {
+    let root: rerun::blueprint::ContainerLike = if with_compare || with_modes {
         let mut tabs = vec![main.with_name("Accuracy maps").into()];
-        tabs.extend(compare_tabs());
+        if with_compare {
+            tabs.extend(compare_tabs());
+        }
+        if with_modes {
+            tabs.push(modes_tab());
+        }
         Tabs::new(tabs).into()
     } else {
         main.into()
@@ -583,5 +606,28 @@ pub fn compare_markdown(cmp: &CompareSlice) -> String {
         valid.len(),
         max_of(&|m| m.rotation_angle).to_degrees(),
         100.0 * mean_share,
+    )
+}
+
+/// One working mode's maps of a slice, at the current time.
+pub fn log_mode_maps(rec: &RecordingStream, layout: &Layout, mode: WorkingMode, slice: &Slice) -> rerun::RecordingStreamResult<()> {
+    let p = layout.raster.pixels;
+    rec.log(mode_path(mode, "alpha_max_deg"), &depth_image(&slice.alpha_max_deg(), p, layout.color_max_deg))?;
+    rec.log(mode_path(mode, "beta_max_deg"), &depth_image(&slice.beta_max_deg(), p, layout.color_max_deg))
+}
+
+/// The note on the working modes of one slice, from measured figures.
+pub fn modes_markdown(sigma_deg: f64, across_modes: f64, check: &crate::sweep::symmetry::SymmetryCheck) -> String {
+    format!(
+        "## Working modes and symmetry, σ = {sigma_deg}°\n\n\
+         - Largest relative difference between the maps of the eight working modes, over all pixels: **{across_modes:.1e}** \
+         (rounding). Changing the sign of leg i turns its intermediate axis w_i into −w_i (q_i + 180°), which leaves the \
+         closure equations, the direct kinematics and the Jacobian unchanged: on the Agile Eye the maps do not depend on \
+         the working mode.\n\
+         - Three-fold symmetry, φ → φ + 120° (the robot turned about its axis (1,1,1), legs permuted): largest relative \
+         difference {:.1e} over {} poses. Every map shares it.\n\
+         - Mirror φ → −φ in the same slice: {:.1e}; between this slice and σ' = 240° − σ: {:.1e}. The maps are periodic \
+         but not symmetric, except the slice σ = 120°, which is its own mirror.\n",
+        check.turned, check.poses, check.mirror, check.mirror_slice
     )
 }
