@@ -26,10 +26,9 @@ fn euler_errors_depend_on_the_frame_and_the_pair_does_not() {
         for (px, c) in sweep.pixels.iter().zip(&cmp.pixels) {
             let (Pixel::Valid(m), Some(c)) = (px, c) else { continue };
             compared += 1;
-            for conv in 0..2 {
-                for a in 0..3 {
-                    let (x, y) = (c.euler[conv][0][a], c.euler[conv][1][a]);
-                    largest_euler_change[conv] = largest_euler_change[conv].max((x - y).abs() / x.max(y));
+            for (change, e) in largest_euler_change.iter_mut().zip(&c.euler) {
+                for (x, y) in e[0].iter().zip(&e[1]) {
+                    *change = change.max((x - y).abs() / x.max(*y));
                 }
             }
             for k in 0..2 {

@@ -85,8 +85,8 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
         for (ci, c) in Convention::ALL.iter().enumerate() {
             for (fi, g) in frames.iter().enumerate() {
                 let errs = angle_errors(&e0[ci][fi], &c.angles(&seen(g, &r1)));
-                for a in 0..3 {
-                    out.euler[ci][fi][a] = out.euler[ci][fi][a].max(errs[a]);
+                for (kept, e) in out.euler[ci][fi].iter_mut().zip(errs) {
+                    *kept = kept.max(e);
                 }
             }
         }
