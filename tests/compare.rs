@@ -75,3 +75,33 @@ fn the_compare_note_states_this_sweeps_numbers() {
     }
     assert!(md.contains("σ = 0°") && md.contains("ZYX angle 1") && md.contains("ZYZ angle 3"));
 }
+
+#[test]
+fn which_maps_share_the_three_fold_symmetry() {
+    use rotacc::sweep::compare::compare_pixel;
+    use rotacc::tilt_torsion::TiltTorsion;
+    let eps = 0.01f64.to_radians();
+    let turn = 120f64.to_radians();
+    let rel = |a: f64, b: f64| (a - b).abs() / a.max(b);
+    // [zyx robot, zyx tt, zyz robot, zyz tt] largest change under phi -> phi + 120 deg.
+    let mut euler_change = [0f64; 4];
+    for k in 0..30 {
+        let (phi, theta, sigma) = (0.3 + 0.77 * k as f64, (8.0 + 2.5 * k as f64).to_radians(), (13.0 * k as f64).to_radians());
+        let a = compare_pixel(TiltTorsion::new(phi, theta, sigma), eps, WorkingMode::HOME).unwrap();
+        let b = compare_pixel(TiltTorsion::new(phi + turn, theta, sigma), eps, WorkingMode::HOME).unwrap();
+        // Shared: the pair, the single angle and its tilt share (intrinsic to the robot).
+        for (x, y) in [(a.pair[0][0], b.pair[0][0]), (a.pair[0][1], b.pair[0][1]), (a.rotation_angle, b.rotation_angle), (a.tilt_share, b.tilt_share)] {
+            assert!(rel(x, y) < 1e-9, "{x} vs {y}");
+        }
+        for (slot, (conv, frame)) in [(0, 0), (0, 1), (1, 0), (1, 1)].into_iter().enumerate() {
+            for angle in 0..3 {
+                euler_change[slot] = euler_change[slot].max(rel(a.euler[conv][frame][angle], b.euler[conv][frame][angle]));
+            }
+        }
+    }
+    // None of the Euler-angle maps shares it, in either base frame (the platform frame is the
+    // robot's, which the symmetry turns): the frame, not the robot, sets their values.
+    for (name, change) in ["ZYX robot", "ZYX T&T", "ZYZ robot", "ZYZ T&T"].iter().zip(&euler_change) {
+        assert!(*change > 0.1, "{name} Euler errors look 3-fold periodic ({change:e})");
+    }
+}

@@ -259,3 +259,12 @@ fn all_modes_recording_has_one_map_set_per_mode() {
     }
     assert!(chunks.iter().any(|c| c.entity_path().to_string() == "/modes/notes"));
 }
+
+#[test]
+fn recording_snapshot_with_compare_and_all_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cm.rrd");
+    record_with(&path, &["--compare", "--mode", "all"]);
+    let (chunks, _) = decode(&path);
+    insta::assert_snapshot!(dump(&chunks));
+}
