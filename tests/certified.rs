@@ -103,3 +103,21 @@ fn near_singularities_pixels_are_flagged_not_certified() {
         }
     }
 }
+
+#[test]
+fn most_pixels_are_settled_exactly_without_bisection() {
+    // The fast path: the root box's certificates close both measures at once (4 to 5 DK
+    // solves). Losing it would not change any value, only the speed: this guards it.
+    let p = params(41, 0.01);
+    let (mut both, mut total) = (0, 0);
+    for i in 0..p.raster.len() {
+        let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
+        let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, 60f64.to_radians());
+        let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
+        total += 1;
+        if rotacc::sweep::certified::root_exactness(&n) == Some((true, true)) {
+            both += 1;
+        }
+    }
+    assert!(both * 100 >= total * 75, "only {both} of {total} pixels exact at the root");
+}
