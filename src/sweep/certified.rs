@@ -55,15 +55,18 @@ impl Default for Certified {
     }
 }
 
-/// Per-pixel state of the search: the count of direct-kinematics solves.
+/// Per-pixel state of the search: the count of direct-kinematics solves, and the corners of
+/// the whole box already solved (the measures' searches often ask for the same ones).
 struct Trig {
     q0: [f64; 3],
+    eps: f64,
     solves: std::cell::Cell<u64>,
+    corners: std::cell::RefCell<Vec<Config>>,
 }
 
 impl Trig {
     fn new(n: &Nominal) -> Self {
-        Trig { q0: n.q0, solves: std::cell::Cell::new(0) }
+        Trig { q0: n.q0, eps: n.eps, solves: std::cell::Cell::new(0), corners: std::cell::RefCell::new(Vec::with_capacity(8)) }
     }
 
     /// `w_i(q0_i + offset_i)`, computed exactly as the grid computes them, so that at a
@@ -74,6 +77,7 @@ impl Trig {
 }
 
 /// A configuration of the box: joint offsets and the exact DK there.
+#[derive(Clone, Debug)]
 struct Config {
     offsets: [f64; 3],
     w: [Vector3<f64>; 3],
@@ -105,6 +109,20 @@ impl Config {
 }
 
 fn config(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
+    let corner = offsets.iter().all(|d| d.abs() == trig.eps);
+    if corner {
+        if let Some(c) = trig.corners.borrow().iter().find(|c| c.offsets == offsets) {
+            return Ok(c.clone());
+        }
+    }
+    let c = solve(n, trig, offsets)?;
+    if corner {
+        trig.corners.borrow_mut().push(c.clone());
+    }
+    Ok(c)
+}
+
+fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
     let w = trig.axes(&offsets);
     trig.solves.set(trig.solves.get() + 1);
     let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
