@@ -39,6 +39,8 @@ use std::f64::consts::FRAC_PI_2;
 const SQRT3: f64 = 1.732_050_807_568_877_2;
 /// Relative margin required of every floating-point inequality of a certificate.
 const MARGIN: f64 = 1e-9;
+/// See [`search`]: the bound-to-value ratio below which a search keeps its whole budget.
+const STALL: f64 = 3.0;
 
 /// `--method certified`: proven maxima to a relative tolerance.
 #[derive(Clone, Copy, Debug)]
@@ -455,7 +457,11 @@ fn search(
     let mut analysed = 0;
     let done = |upper: f64, lower: f64| to_rad(upper) <= to_rad(lower.max(floor)) * (1.0 + tol);
     while let Some(top) = open.pop() {
-        if done(top.upper, best.lower) || analysed >= budget {
+        // A search that has not brought its bound within a factor STALL of what it attained
+        // after a quarter of its budget is next to a singularity: the rest would be spent
+        // in vain, so it stops there.
+        let stalled = analysed == budget / 4 && !(to_rad(top.upper) <= STALL * to_rad(best.lower.max(floor)));
+        if done(top.upper, best.lower) || analysed >= budget || stalled {
             open.push(top);
             break;
         }
