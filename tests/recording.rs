@@ -22,9 +22,14 @@ fn record_with(path: &Path, extra: &[&str]) {
 
 /// Records into a fresh temporary directory (kept alive by the returned handle) and decodes.
 fn recorded() -> (tempfile::TempDir, std::path::PathBuf, Vec<Chunk>, usize) {
+    recorded_with(&[])
+}
+
+/// [`recorded`] with extra command-line arguments.
+fn recorded_with(extra: &[&str]) -> (tempfile::TempDir, std::path::PathBuf, Vec<Chunk>, usize) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("r.rrd");
-    record(&path);
+    record_with(&path, extra);
     let (chunks, blueprint_msgs) = decode(&path);
     (dir, path, chunks, blueprint_msgs)
 }
@@ -185,10 +190,7 @@ fn the_decode_check_catches_a_truncated_recording() {
 
 #[test]
 fn certified_recording_has_gap_maps_within_tolerance() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("c.rrd");
-    record_with(&path, &["--method", "certified"]);
-    let (chunks, _) = decode(&path);
+    let (_dir, _, chunks, _) = recorded_with(&["--method", "certified"]);
     let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
     for e in ["/maps/alpha_gap", "/maps/beta_gap", "/stats/uncertified_pixels"] {
         assert!(entities.contains(e), "{e} missing");
@@ -211,10 +213,7 @@ fn certified_recording_has_gap_maps_within_tolerance() {
 
 #[test]
 fn compare_recording_has_the_documented_entities() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("c.rrd");
-    record_with(&path, &["--compare"]);
-    let (chunks, _) = decode(&path);
+    let (_dir, _, chunks, _) = recorded_with(&["--compare"]);
     let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
     let euler: Vec<&String> = entities.iter().filter(|e| e.starts_with("/compare/") && e.contains("euler")).collect();
     assert_eq!(euler.len(), 2 * 3 * 3, "{euler:?}");
@@ -238,10 +237,7 @@ fn compare_recording_has_the_documented_entities() {
 
 #[test]
 fn all_modes_recording_has_one_map_set_per_mode() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("m.rrd");
-    record_with(&path, &["--mode", "all"]);
-    let (chunks, _) = decode(&path);
+    let (_dir, _, chunks, _) = recorded_with(&["--mode", "all"]);
     let main = depth_maps(&chunks, "/maps/beta_max_deg");
     for mode in rotacc::agile_eye::WorkingMode::all() {
         let entity = rotacc::record::mode_path(mode, "beta_max_deg").to_string();
@@ -262,9 +258,6 @@ fn all_modes_recording_has_one_map_set_per_mode() {
 
 #[test]
 fn recording_snapshot_with_compare_and_all_modes() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("cm.rrd");
-    record_with(&path, &["--compare", "--mode", "all"]);
-    let (chunks, _) = decode(&path);
+    let (_dir, _, chunks, _) = recorded_with(&["--compare", "--mode", "all"]);
     insta::assert_snapshot!(dump(&chunks));
 }
