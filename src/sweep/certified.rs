@@ -10,13 +10,17 @@
 //!    where `Psi = 2 a0 |r|` bounds the rotation away from `R(c)`: along any segment from `c`
 //!    the rotation moves at most `a |r| < Psi`, so it never reaches `Psi` (a continuation
 //!    argument). The same argument keeps every `B_ii` away from zero, so the region holds no
-//!    singularity and the sign-matched closed-form DK is that branch. Then `|omega_k| <= m = a`,
-//!    `|d omega_j / d delta_k| <= h = a (1 + 2m + sqrt3 m^2)`, and the second derivatives of
-//!    the camera axis `d1` and of the twist angle `tau` (`beta = |tau|`) are bounded by
-//!    `Hd = h + m^2` and `Ht` (see [`enclose`]).
+//!    singularity and the sign-matched closed-form DK is that branch. The rotation away from
+//!    `R(c)` is then at most `a |r|`, which puts every `w_i`, `v_i`, `A^-1`, `B` and
+//!    `omega_j = J e_j` of the region in a ball around its value at `c`; the exact formulas of
+//!    the second derivatives of the camera axis `d1` and of the twist angle `tau`
+//!    (`beta = |tau|`), evaluated in ball arithmetic, bound them per pair of joints on the
+//!    region: `Hd_jk`, `Ht_jk` (see [`enclose`]). Their centers are exact, so the bounds are
+//!    within a factor `1 + O(a^2 |r|)` of the true second derivatives at `c`.
 //! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
-//!    `tau` equal their first-order Taylor models up to `Hd (sum r)^2 / 2` (resp. `Ht`); the
-//!    model's maximum over the region is at a vertex, which gives the upper bound.
+//!    `tau` equal their first-order Taylor models up to `sum_jk Hd_jk r_j r_k / 2` (resp.
+//!    `Ht`); the model's maximum over the region is at a vertex, which gives the upper bound.
+//!    The derivative along axis `j` varies on the region by at most `sum_k H_jk r_k`.
 //! 3. **Exactness by monotonicity.** Where `d tau / d delta_j` keeps its sign over the region,
 //!    the maximum of `tau` lies on the face where `delta_j` is at that end: the axis is fixed
 //!    and the problem loses a dimension; with every axis fixed the maximum is attained at a
@@ -29,12 +33,12 @@
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
+use super::ball::{Ball1, Ball3, BallMat, spectral_norm_bound};
 use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, SAMPLE_SINGULAR_SINE};
 use crate::agile_eye::{base_axis, intermediate_axis};
 use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
-use std::f64::consts::FRAC_PI_2;
 
 const SQRT3: f64 = 1.732_050_807_568_877_2;
 /// Relative margin required of every floating-point inequality of a certificate.
@@ -88,10 +92,9 @@ struct Config {
     sin2: f64,
     sin_alpha: f64,
     cos1: f64,
-    /// Scaled quaternion of `R0^T R` in the base frame: `(1 + tr, sum v0_i x v_i)`, and its
-    /// scaled twist `t = qv . d0`.
+    /// Scaled quaternion of `R0^T R` in the base frame, `(1 + tr, sum v0_i x v_i)`: its
+    /// real part and its scaled twist `t = (sum v0_i x v_i) . d0`.
     qw: f64,
-    qv: Vector3<f64>,
     t: f64,
     d1: Vector3<f64>,
 }
@@ -133,11 +136,10 @@ fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAsse
     if !(qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
         return Err(LeftAssemblyMode);
     }
-    let qv = n.v0[0].cross(&v[0]) + n.v0[1].cross(&v[1]) + n.v0[2].cross(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
     let sin2 = n.d0.cross(&d1).norm_squared();
-    Ok(Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, qv, t, d1 })
+    Ok(Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t, d1 })
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).
@@ -161,10 +163,6 @@ const SIGNS: [[f64; 3]; 8] = [
 impl Region {
     fn vertex(&self, s: [f64; 3]) -> [f64; 3] {
         std::array::from_fn(|j| self.c[j] + s[j] * self.r[j])
-    }
-
-    fn sum_r(&self) -> f64 {
-        self.r.iter().sum()
     }
 
     fn norm_r(&self) -> f64 {
@@ -193,22 +191,31 @@ struct Enclosure {
     center: Config,
     /// `omega_j = J e_j` at the center.
     omega: [Vector3<f64>; 3],
-    /// Bounds of the second derivatives of `d1` and of `tau` on the region.
-    hd: f64,
-    ht: f64,
+    /// `d tau / d delta_j` at the center.
+    grad_tau: [f64; 3],
+    /// Bounds on the region of `|P d^2 d1 / d delta_j d delta_k|` and `|d^2 tau / d delta_j d delta_k|`.
+    hd: [[f64; 3]; 3],
+    ht: [[f64; 3]; 3],
 }
 
 /// The enclosure of a region; `Err` where it fails (too close to a singularity at this size)
 /// or the DK is degenerate.
+///
+/// Second derivatives are enclosed by evaluating their exact formulas in ball arithmetic
+/// ([`super::ball`]) over balls that hold every configuration of the region: `w_i` within
+/// `r_i`, `v_i`, `d1` and `R` within the rotation bound `a |r|`, `A^-1` within `a a0 |dA|`.
+/// On the closure manifold (`w_i . v_i = 0`) differentiating `A omega_j = B e_j` gives
+/// `A d omega_j / d delta_k = y_jk`, `(y_jk)_i = delta_ij p_j . omega_k + delta_ik p_i . omega_j
+/// + (w_i . omega_k)(v_i . omega_j)` with `p_i = v_i x (u_i x w_i)`; then
+/// `d_jk d1 = (d_k omega_j) x d1 + omega_j x (omega_k x d1)`. The twist is
+/// `tau = 2 atan2(T, W)` with `W = 1 + tr(R0^T R)` and `T = sum_i (d0 x v0_i) . v_i`, whose
+/// derivatives follow from those of `v_i`.
 fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
     let cc = config(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
     let inv = a_mat.try_inverse().ok_or(LeftAssemblyMode)?;
-    // |A^-1|_2 <= min(|A^-1|_F, sqrt(|A^-1|_1 |A^-1|_inf)).
-    let col_sum = (0..3).map(|j| inv.column(j).abs().sum()).fold(0.0, f64::max);
-    let row_sum = (0..3).map(|i| inv.row(i).abs().sum()).fold(0.0, f64::max);
-    let a0 = inv.norm().min((col_sum * row_sum).sqrt());
+    let a0 = spectral_norm_bound(&inv);
     let rn = region.norm_r();
     let psi = 2.0 * a0 * rn;
     // |A(delta) - A(c)|_F <= sqrt(sum (r_i + Psi)^2) <= |r| + sqrt3 Psi.
@@ -223,26 +230,88 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     if (0..3).any(|i| !(b[i].abs() > (region.r[i] + psi) * (1.0 + MARGIN))) {
         return Err(LeftAssemblyMode);
     }
-    // Largest rotation from the nominal on the region: that of the center plus Psi.
-    let theta_max = 2.0 * cc.qv.norm().atan2(cc.qw) + psi;
-    if !(theta_max < FRAC_PI_2) {
+    // The rotation away from R(c) on the region.
+    let rot = a * rn;
+    let r = region.r;
+    let da = (0..3).map(|i| (r[i] + rot) * (r[i] + rot)).sum::<f64>().sqrt();
+    let inv_b = BallMat { c: inv, norm: a0, r: a * a0 * da };
+    let omega: [Ball3; 3] = std::array::from_fn(|j| {
+        let col = inv.column(j).into_owned();
+        let db = r[j] + rot;
+        Ball3::new(col * b[j], inv_b.r * (b[j].abs() + db).min(1.0) + col.norm() * db)
+    });
+    let v: [Ball3; 3] = std::array::from_fn(|i| Ball3::new(cc.v[i], rot));
+    let w: [Ball3; 3] = std::array::from_fn(|i| Ball3::new(cc.w[i], r[i]));
+    let p: [Ball3; 3] = std::array::from_fn(|i| v[i].cross(&Ball3::new(base_axis(i).cross(&cc.w[i]), r[i])));
+    let dots = |x: &[Ball3; 3]| -> [[Ball1; 3]; 3] { std::array::from_fn(|i| std::array::from_fn(|k| x[i].dot(&omega[k]))) };
+    let (wo, vo, po) = (dots(&w), dots(&v), dots(&p));
+    let d1 = Ball3::new(cc.d1, rot);
+    let oxd: [Ball3; 3] = std::array::from_fn(|k| omega[k].cross(&d1));
+    // Twist: S = sum v_i x v0_i, U = sum v_i x g_i, C = sum v0_i v_i^T = R0 R^T, D = [d0]x C.
+    let g_sum: f64 = n.g.iter().map(|g| g.norm()).sum();
+    let s_b = Ball3::new((0..3).map(|i| cc.v[i].cross(&n.v0[i])).sum(), 3.0 * rot);
+    let u_b = Ball3::new((0..3).map(|i| cc.v[i].cross(&n.g[i])).sum(), g_sum * rot);
+    let c_m: Matrix3<f64> = (0..3).map(|i| n.v0[i] * cc.v[i].transpose()).sum();
+    let d_m: Matrix3<f64> = (0..3).map(|i| n.g[i] * cc.v[i].transpose()).sum();
+    let unit = 1.0 + 1e-12;
+    let c_b = BallMat { c: c_m, norm: unit, r: rot };
+    let d_b = BallMat { c: d_m, norm: unit, r: rot };
+    let w_b = Ball1::new(cc.qw, 3.0 * rot);
+    let t_b = Ball1::new(cc.t, g_sum * rot);
+    let w_lo = w_b.c - w_b.r;
+    if !(w_lo > 0.0) {
         return Err(LeftAssemblyMode);
     }
-    let m = a;
-    let h = a * (1.0 + 2.0 * m + SQRT3 * m * m);
-    let hd = h + m * m;
-    // Twist: tau' = 2 N / Q with the relative quaternion (w, v), |v| <= vm = sin(theta/2),
-    // Q = w^2 + t^2 >= cos^2(theta/2); |N| <= m (1 + vm + vm^2) / 2,
-    // |N'| <= (Hd (1 + vm + vm^2) + m^2 (vm + vm^2/2 + (1 + vm)/2 + vm (1 + vm))) / 2,
-    // |Q'| <= m vm (2 + vm).
-    let (vm, cm) = (theta_max / 2.0).sin_cos();
-    let q_min = cm * cm;
-    let n_max = 0.5 * m * (1.0 + vm + vm * vm);
-    let dn_max = 0.5 * (hd * (1.0 + vm + vm * vm) + m * m * (vm + 0.5 * vm * vm + 0.5 * (1.0 + vm) + vm * (1.0 + vm)));
-    let dq_max = m * vm * (2.0 + vm);
-    let ht = 2.0 * dn_max / q_min + 2.0 * n_max * dq_max / (q_min * q_min);
-    let omega = [0, 1, 2].map(|j| inv.column(j) * b[j]);
-    Ok(Enclosure { center: cc, omega, hd, ht })
+    let n_min = w_lo * w_lo + (t_b.c.abs() - t_b.r).max(0.0).powi(2);
+    let wj: [Ball1; 3] = std::array::from_fn(|j| omega[j].dot(&s_b));
+    let tj: [Ball1; 3] = std::array::from_fn(|j| omega[j].dot(&u_b));
+    let q = w_b.c * w_b.c + t_b.c * t_b.c;
+    let grad_tau = std::array::from_fn(|j| 2.0 * (w_b.c * tj[j].c - t_b.c * wj[j].c) / q);
+    let d0 = n.d0;
+    let (wm, tm) = (w_b.sup(), t_b.sup());
+    let mut hd = [[0.0; 3]; 3];
+    let mut ht = [[0.0; 3]; 3];
+    for j in 0..3 {
+        for k in j..3 {
+            let y: [Ball1; 3] = std::array::from_fn(|i| {
+                let mut yi = wo[i][k].mul(vo[i][j]);
+                if i == j {
+                    yi = yi.add(po[j][k]);
+                }
+                if i == k {
+                    yi = yi.add(po[i][j]);
+                }
+                yi
+            });
+            let y = Ball3::new(Vector3::new(y[0].c, y[1].c, y[2].c), (y[0].r * y[0].r + y[1].r * y[1].r + y[2].r * y[2].r).sqrt());
+            let dw = inv_b.apply(&y);
+            let h = dw.cross(&d1).add(&omega[j].cross(&oxd[k]));
+            let ph = h.c - d0 * d0.dot(&h.c);
+            let oo = omega[j].dot(&omega[k]);
+            let wjk = dw.dot(&s_b).add(omega[k].dot(&c_b.apply(&omega[j]))).sub(oo.mul(Ball1::new(w_b.c - 1.0, w_b.r)));
+            let tjk = dw.dot(&u_b).add(omega[k].dot(&d_b.apply(&omega[j]))).sub(oo.mul(t_b));
+            // tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2].
+            let num = wj[k].sup() * tj[j].sup() + wm * tjk.sup() + tj[k].sup() * wj[j].sup() + tm * wjk.sup();
+            let cross_term = (wm * tj[j].sup() + tm * wj[j].sup()) * 2.0 * (wm * wj[k].sup() + tm * tj[k].sup());
+            let bound_t = 2.0 * (num / n_min + cross_term / (n_min * n_min));
+            let bound_d = ph.norm() + h.r;
+            hd[j][k] = bound_d * (1.0 + MARGIN);
+            hd[k][j] = hd[j][k];
+            ht[j][k] = bound_t * (1.0 + MARGIN);
+            ht[k][j] = ht[j][k];
+        }
+    }
+    Ok(Enclosure { center: cc, omega: omega.map(|o| o.c), grad_tau, hd, ht })
+}
+
+/// `sum_jk m_jk r_j r_k / 2`, the remainder of a first-order model on a region.
+fn remainder(m: &[[f64; 3]; 3], r: &[f64; 3]) -> f64 {
+    0.5 * (0..3).map(|j| r[j] * (0..3).map(|k| m[j][k] * r[k]).sum::<f64>()).sum::<f64>()
+}
+
+/// `sum_k m_jk r_k`: how much the derivative along axis `j` varies on a region.
+fn variation(m: &[[f64; 3]; 3], r: &[f64; 3], j: usize) -> f64 {
+    (0..3).map(|k| m[j][k] * r[k]).sum()
 }
 
 /// What one analysis of a region gives for one measure.
@@ -266,8 +335,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     let xc = project(e.center.d1);
     let mm: [Vector3<f64>; 3] = e.omega.map(|w| project(w.cross(&e.center.d1)));
     let r = region.r;
-    let sr = region.sum_r();
-    let rem = 0.5 * e.hd * sr * sr;
+    let rem = remainder(&e.hd, &r);
     // Squared norms: comparisons need no square roots.
     let lin2 = |d: [f64; 3]| (xc + mm[0] * d[0] + mm[1] * d[1] + mm[2] * d[2]).norm_squared();
     let (mut best2, mut best_s) = (-1.0, SIGNS[0]);
@@ -285,7 +353,6 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
     // monotone along every axis, and boxes covering the rest, all below the best vertex value.
     let x_max = xc.norm() + r[0] * mm[0].norm() + r[1] * mm[1].norm() + r[2] * mm[2].norm();
-    let de = e.hd * sr;
     let monotone_at = |sv: [f64; 3], lambda: f64| {
         (0..3).filter(|&j| r[j] > 0.0).all(|j| {
             let sj = sv[j];
@@ -294,6 +361,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
                 let ck = sv[k] * sj * mm[k].dot(&mm[j]);
                 xi += r[k] * if ck >= 0.0 { (1.0 - lambda) * ck } else { ck };
             }
+            let de = variation(&e.hd, &r, j);
             let err = x_max * de + rem * (mm[j].norm() + de);
             xi - err > MARGIN * mm[j].norm() * x_max
         })
@@ -372,25 +440,13 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
 /// `sign * tau` on a region (its maximum for `sign = 1`, minus its minimum for `-1`).
 fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f64) -> Result<Step, LeftAssemblyMode> {
     let cc = &e.center;
-    // Quaternion (w, V) of R0^T R(c), V in the base frame; Q = w^2 + t^2, t = V . d0.
-    let w = cc.qw.sqrt() / 2.0;
-    let vb = cc.qv / (2.0 * cc.qw.sqrt());
-    let t = vb.dot(&n.d0);
-    let q = w * w + t * t;
-    // d tau / d delta_j = 2 (w t' - t w') / Q, with omega turned back by the relative rotation.
-    let grad: [f64; 3] = e.omega.map(|om| {
-        let back = n.v0[0] * cc.v[0].dot(&om) + n.v0[1] * cc.v[1].dot(&om) + n.v0[2] * cc.v[2].dot(&om);
-        let dt = 0.5 * n.d0.dot(&(back * w + vb.cross(&back)));
-        let dw = -0.5 * vb.dot(&back);
-        sign * 2.0 * (w * dt - t * dw) / q
-    });
-    let sr = region.sum_r();
-    let slack = e.ht * sr * (1.0 + MARGIN);
-    let upper = sign * cc.tau() + (0..3).map(|j| grad[j].abs() * region.r[j]).sum::<f64>() + 0.5 * e.ht * sr * sr;
+    let grad = e.grad_tau.map(|g| sign * g);
+    let r = region.r;
+    let upper = sign * cc.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + remainder(&e.ht, &r);
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
     for (j, g) in grad.iter().enumerate() {
-        if region.r[j] > 0.0 && g.abs() > slack {
+        if region.r[j] > 0.0 && g.abs() > variation(&e.ht, &r, j) * (1.0 + MARGIN) {
             reduced.c[j] += g.signum() * region.r[j];
             reduced.r[j] = 0.0;
         }
