@@ -35,7 +35,7 @@
 
 use super::ball::{Ball1, Ball3, BallMat, spectral_norm_bound};
 use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, SAMPLE_SINGULAR_SINE};
-use crate::agile_eye::{base_axis, intermediate_axis};
+use crate::agile_eye::base_axis;
 use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
@@ -64,21 +64,51 @@ impl Default for Certified {
 /// Per-pixel state of the search: the count of direct-kinematics solves, and the corners of
 /// the whole box already solved (the measures' searches often ask for the same ones).
 struct Trig {
-    q0: [f64; 3],
     eps: f64,
+    /// `eps.sin_cos()` and `(-eps).sin_cos()`, as the grid computes them.
+    plus: (f64, f64),
+    minus: (f64, f64),
     solves: std::cell::Cell<u64>,
-    corners: std::cell::RefCell<Vec<Config>>,
+    corners: std::cell::RefCell<[Option<Config>; 8]>,
 }
 
 impl Trig {
     fn new(n: &Nominal) -> Self {
-        Trig { q0: n.q0, eps: n.eps, solves: std::cell::Cell::new(0), corners: std::cell::RefCell::new(Vec::with_capacity(8)) }
+        Trig {
+            eps: n.eps,
+            plus: n.eps.sin_cos(),
+            minus: (-n.eps).sin_cos(),
+            solves: std::cell::Cell::new(0),
+            corners: std::cell::RefCell::new(Default::default()),
+        }
     }
 
-    /// `w_i(q0_i + offset_i)`, computed exactly as the grid computes them, so that at a
-    /// common sample both methods give the same bits.
-    fn axes(&self, offsets: &[f64; 3]) -> [Vector3<f64>; 3] {
-        [0, 1, 2].map(|i| intermediate_axis(i, self.q0[i] + offsets[i]))
+    /// The perturbed intermediate axes, through [`Nominal::axis`] as every method computes them.
+    fn axes(&self, n: &Nominal, offsets: &[f64; 3]) -> [Vector3<f64>; 3] {
+        std::array::from_fn(|i| {
+            let d = offsets[i];
+            let sc = if d == self.eps {
+                self.plus
+            } else if d == -self.eps {
+                self.minus
+            } else {
+                d.sin_cos()
+            };
+            n.axis(i, sc)
+        })
+    }
+
+    /// The index of a corner of the whole box, `None` elsewhere.
+    fn corner(&self, offsets: &[f64; 3]) -> Option<usize> {
+        let mut index = 0;
+        for (j, d) in offsets.iter().enumerate() {
+            if *d == self.eps {
+                index |= 1 << j;
+            } else if *d != -self.eps {
+                return None;
+            }
+        }
+        Some(index)
     }
 }
 
@@ -114,32 +144,42 @@ impl Config {
 }
 
 fn config(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    let corner = offsets.iter().all(|d| d.abs() == trig.eps);
-    if corner {
-        if let Some(c) = trig.corners.borrow().iter().find(|c| c.offsets == offsets) {
+    if offsets == [0.0; 3] {
+        // The nominal pose itself: its DK is known.
+        return Ok(measures(n, offsets, n.w0, n.v0));
+    }
+    let corner = trig.corner(&offsets);
+    if let Some(k) = corner {
+        if let Some(c) = &trig.corners.borrow()[k] {
             return Ok(c.clone());
         }
     }
     let c = solve(n, trig, offsets)?;
-    if corner {
-        trig.corners.borrow_mut().push(c.clone());
+    if let Some(k) = corner {
+        trig.corners.borrow_mut()[k] = Some(c.clone());
     }
     Ok(c)
 }
 
 fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    let w = trig.axes(&offsets);
+    let w = trig.axes(n, &offsets);
     trig.solves.set(trig.solves.get() + 1);
     let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
-    let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
+    let c = measures(n, offsets, w, v);
     // The grid's criteria, so that both methods call the same pixels singular.
-    if !(qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+    if !(c.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
         return Err(LeftAssemblyMode);
     }
+    Ok(c)
+}
+
+/// The configuration with axes `w`, `v`, and its measures, through the grid's operations.
+fn measures(n: &Nominal, offsets: [f64; 3], w: [Vector3<f64>; 3], v: [Vector3<f64>; 3]) -> Config {
+    let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
     let sin2 = n.d0.cross(&d1).norm_squared();
-    Ok(Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t, d1 })
+    Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t, d1 }
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).

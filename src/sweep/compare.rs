@@ -9,7 +9,7 @@
 
 use super::{Pixel, Raster, SweepParams, nominal_at};
 use crate::agile_eye::dk::solve_platform_axes;
-use crate::agile_eye::{camera_axis, intermediate_axis, rotation_from_platform_axes, tt_frame};
+use crate::agile_eye::{camera_axis, rotation_from_platform_axes, tt_frame};
 use crate::euler::{Convention, angle_errors};
 use crate::rotation_error::{ErrorPair, rotation_angle};
 use crate::tilt_torsion::TiltTorsion;
@@ -79,7 +79,7 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
     let mut out = CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
     for k in 0..8 {
         let d = [0, 1, 2].map(|i| if k >> i & 1 == 1 { eps } else { -eps });
-        let w = [0, 1, 2].map(|i| intermediate_axis(i, n.q0[i] + d[i]));
+        let w = n.axes(&d);
         let (v, _) = solve_platform_axes(&w, &n.signs)?;
         let r1 = rotation_from_platform_axes(&v);
         for (ci, c) in Convention::ALL.iter().enumerate() {

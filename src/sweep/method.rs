@@ -2,7 +2,7 @@
 //! piece of the sweep ([`Maximizer`]), with the paper's grid and the box's corners.
 
 use crate::agile_eye::dk::solve_platform_axes;
-use crate::agile_eye::{Joints, intermediate_axis, platform_axes};
+use crate::agile_eye::{Joints, base_axis, platform_axes};
 use crate::rotation_error::HalfTangents;
 use nalgebra::{Rotation3, Vector3};
 
@@ -49,7 +49,7 @@ impl BoxLocation {
 /// A nominal pose prepared for fast evaluation of the error pair of perturbed poses.
 #[derive(Clone, Copy, Debug)]
 pub struct Nominal {
-    /// Nominal joints, radians.
+    /// Nominal joints, radians (for reporting: perturbed poses are computed from `w0`).
     pub q0: Joints,
     /// Joint-error half-width, radians.
     pub eps: f64,
@@ -64,6 +64,10 @@ pub struct Nominal {
     /// The axis of symmetry in the platform frame, reordered to the platform axes:
     /// `R a = a_x v3 + a_y v1 + a_z v2`.
     pub(crate) a: [f64; 3],
+    /// Nominal intermediate axes `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|` (the IK's) and
+    /// `u_i x w0_i`: turning joint `i` by `d` gives `w_i = cos d w0_i + sin d (u_i x w0_i)`.
+    pub(crate) w0: [Vector3<f64>; 3],
+    pub(crate) uw0: [Vector3<f64>; 3],
 }
 
 /// A perturbed pose the sweep must not give a number for: the direct kinematics
@@ -82,7 +86,25 @@ impl Nominal {
         let v0 = platform_axes(r0);
         let d0 = r0 * axis;
         let g = v0.map(|v| d0.cross(&v));
-        Nominal { q0, eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x] }
+        let w0: [Vector3<f64>; 3] = std::array::from_fn(|i| {
+            let n = base_axis(i).cross(&v0[i]);
+            n * (signs[i] / n.norm())
+        });
+        let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
+        Nominal { q0, eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0 }
+    }
+
+    /// The intermediate axis of leg `i` with its joint turned from the nominal by an offset
+    /// `d` given as `d.sin_cos()`. Every method computes perturbed axes through this, so that
+    /// at a common offset they see the same bits.
+    #[inline(always)]
+    pub fn axis(&self, i: usize, (sin, cos): (f64, f64)) -> Vector3<f64> {
+        self.w0[i] * cos + self.uw0[i] * sin
+    }
+
+    /// The three intermediate axes at joint offsets `dq`.
+    pub fn axes(&self, dq: &[f64; 3]) -> [Vector3<f64>; 3] {
+        [0, 1, 2].map(|i| self.axis(i, dq[i].sin_cos()))
     }
 
     /// `(tan^2(alpha/2), tan^2(beta/2))` at the perturbed intermediate axes `w`, both
@@ -106,8 +128,7 @@ impl Nominal {
 
     /// The error pair (radians) at joint offsets `dq` (radians).
     pub fn error_at(&self, dq: &[f64; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
-        let w = [0, 1, 2].map(|i| intermediate_axis(i, self.q0[i] + dq[i]));
-        let (a2, b2) = self.half_tangents_sq(&w)?;
+        let (a2, b2) = self.half_tangents_sq(&self.axes(dq))?;
         let pair = HalfTangents { alpha: a2.sqrt(), beta: b2.sqrt() }.to_pair();
         Ok((pair.alpha, pair.beta))
     }
@@ -219,7 +240,7 @@ impl Grid {
 
     fn maximize_samples(&self, nominal: &Nominal, n: usize) -> Result<PixelMax, LeftAssemblyMode> {
         let axes = |i: usize| -> Vec<Vector3<f64>> {
-            (0..n).map(|k| intermediate_axis(i, nominal.q0[i] + Self::offset(nominal.eps, k, n))).collect()
+            (0..n).map(|k| nominal.axis(i, Self::offset(nominal.eps, k, n).sin_cos())).collect()
         };
         let (w1, w2, w3) = (axes(0), axes(1), axes(2));
         let mut best = Best::new();
