@@ -33,7 +33,6 @@
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
-use super::ball::{Ball1, Ball3, BallMat, spectral_norm_bound};
 use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, SAMPLE_SINGULAR_SINE};
 use crate::agile_eye::base_axis;
 use crate::agile_eye::dk::solve_platform_axes;
@@ -241,15 +240,20 @@ struct Enclosure {
 /// The enclosure of a region; `Err` where it fails (too close to a singularity at this size)
 /// or the DK is degenerate.
 ///
-/// Second derivatives are enclosed by evaluating their exact formulas in ball arithmetic
-/// ([`super::ball`]) over balls that hold every configuration of the region: `w_i` within
-/// `r_i`, `v_i`, `d1` and `R` within the rotation bound `a |r|`, `A^-1` within `a a0 |dA|`.
+/// Second derivatives are enclosed by their exact formulas at `c` plus a radius that holds
+/// every configuration of the region: `w_i` moves by at most `r_i`, `v_i`, `d1` and `R` by
+/// the rotation bound `a |r|`, `A^-1` by `a a0 |dA|`, and each product's radius follows from
+/// the product rule, `|x y - x0 y0| <= sup|x| |y - y0| + sup|y| |x - x0|` (ball arithmetic,
+/// with the radii of the first derivatives taken over all joints, which keeps it to a few
+/// dozen operations per pair of joints).
 /// On the closure manifold (`w_i . v_i = 0`) differentiating `A omega_j = B e_j` gives
 /// `A d omega_j / d delta_k = y_jk`, `(y_jk)_i = delta_ij p_j . omega_k + delta_ik p_i . omega_j
 /// + (w_i . omega_k)(v_i . omega_j)` with `p_i = v_i x (u_i x w_i)`; then
 /// `d_jk d1 = (d_k omega_j) x d1 + omega_j x (omega_k x d1)`. The twist is
-/// `tau = 2 atan2(T, W)` with `W = 1 + tr(R0^T R)` and `T = sum_i (d0 x v0_i) . v_i`, whose
-/// derivatives follow from those of `v_i`.
+/// `tau = 2 atan2(T, W)` with `W = 1 + tr C`, `T = tr D`, `C = sum_i v0_i v_i^T = R0 R^T`,
+/// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
+/// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
+/// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
 fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
     let cc = config(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
@@ -270,78 +274,102 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     if (0..3).any(|i| !(b[i].abs() > (region.r[i] + psi) * (1.0 + MARGIN))) {
         return Err(LeftAssemblyMode);
     }
-    // The rotation away from R(c) on the region.
-    let rot = a * rn;
     let r = region.r;
+    let r_max = r[0].max(r[1]).max(r[2]);
+    // How far the region's configurations are from the center's.
+    let rot = a * rn;
     let da = (0..3).map(|i| (r[i] + rot) * (r[i] + rot)).sum::<f64>().sqrt();
-    let inv_b = BallMat { c: inv, norm: a0, r: a * a0 * da };
-    let omega: [Ball3; 3] = std::array::from_fn(|j| {
-        let col = inv.column(j).into_owned();
+    let rho_inv = a * a0 * da;
+    let omega: [Vector3<f64>; 3] = std::array::from_fn(|j| inv.column(j) * b[j]);
+    let mut rho_om: f64 = 0.0;
+    let mut om_sup = [0.0; 3];
+    for j in 0..3 {
         let db = r[j] + rot;
-        Ball3::new(col * b[j], inv_b.r * (b[j].abs() + db).min(1.0) + col.norm() * db)
-    });
-    let v: [Ball3; 3] = std::array::from_fn(|i| Ball3::new(cc.v[i], rot));
-    let w: [Ball3; 3] = std::array::from_fn(|i| Ball3::new(cc.w[i], r[i]));
-    let p: [Ball3; 3] = std::array::from_fn(|i| v[i].cross(&Ball3::new(base_axis(i).cross(&cc.w[i]), r[i])));
-    let dots = |x: &[Ball3; 3]| -> [[Ball1; 3]; 3] { std::array::from_fn(|i| std::array::from_fn(|k| x[i].dot(&omega[k]))) };
-    let (wo, vo, po) = (dots(&w), dots(&v), dots(&p));
-    let d1 = Ball3::new(cc.d1, rot);
-    let oxd: [Ball3; 3] = std::array::from_fn(|k| omega[k].cross(&d1));
-    // Twist: S = sum v_i x v0_i, U = sum v_i x g_i, C = sum v0_i v_i^T = R0 R^T, D = [d0]x C.
+        let rho = rho_inv * (b[j].abs() + db).min(1.0) + inv.column(j).norm() * db;
+        rho_om = rho_om.max(rho);
+        om_sup[j] = omega[j].norm();
+    }
+    let om_sup = om_sup.map(|x| x + rho_om);
+    let big_om = om_sup[0].max(om_sup[1]).max(om_sup[2]);
+    // Radii of the dot products of w_i, v_i, p_i (unit vectors) with omega_k and of y_jk.
+    let rho_p = r_max + rot + r_max * rot;
+    let rho_wo = rho_om + big_om * r_max;
+    let rho_vo = rho_om + big_om * rot;
+    let rho_po = rho_om + big_om * rho_p;
+    let rho_y = SQRT3 * (big_om * (rho_vo + rho_wo) + 2.0 * rho_po);
+    // Twist.
     let g_sum: f64 = n.g.iter().map(|g| g.norm()).sum();
-    let s_b = Ball3::new((0..3).map(|i| cc.v[i].cross(&n.v0[i])).sum(), 3.0 * rot);
-    let u_b = Ball3::new((0..3).map(|i| cc.v[i].cross(&n.g[i])).sum(), g_sum * rot);
-    let c_m: Matrix3<f64> = (0..3).map(|i| n.v0[i] * cc.v[i].transpose()).sum();
-    let d_m: Matrix3<f64> = (0..3).map(|i| n.g[i] * cc.v[i].transpose()).sum();
-    let unit = 1.0 + 1e-12;
-    let c_b = BallMat { c: c_m, norm: unit, r: rot };
-    let d_b = BallMat { c: d_m, norm: unit, r: rot };
-    let w_b = Ball1::new(cc.qw, 3.0 * rot);
-    let t_b = Ball1::new(cc.t, g_sum * rot);
-    let w_lo = w_b.c - w_b.r;
+    let s_c: Vector3<f64> = (0..3).map(|i| cc.v[i].cross(&n.v0[i])).sum();
+    let u_c: Vector3<f64> = (0..3).map(|i| cc.v[i].cross(&n.g[i])).sum();
+    let (rho_s, rho_u) = (3.0 * rot, g_sum * rot);
+    let (s_sup, u_sup) = (s_c.norm() + rho_s, u_c.norm() + rho_u);
+    let (w_c, t_c) = (cc.qw, cc.t);
+    let (rho_w, rho_t) = (3.0 * rot, g_sum * rot);
+    let w_lo = w_c - rho_w;
     if !(w_lo > 0.0) {
         return Err(LeftAssemblyMode);
     }
-    let n_min = w_lo * w_lo + (t_b.c.abs() - t_b.r).max(0.0).powi(2);
-    let wj: [Ball1; 3] = std::array::from_fn(|j| omega[j].dot(&s_b));
-    let tj: [Ball1; 3] = std::array::from_fn(|j| omega[j].dot(&u_b));
-    let q = w_b.c * w_b.c + t_b.c * t_b.c;
-    let grad_tau = std::array::from_fn(|j| 2.0 * (w_b.c * tj[j].c - t_b.c * wj[j].c) / q);
+    let n_min = w_lo * w_lo + (t_c.abs() - rho_t).max(0.0).powi(2);
+    let (w_sup, t_sup) = (w_c.abs() + rho_w, t_c.abs() + rho_t);
+    let wj: [f64; 3] = omega.map(|o| o.dot(&s_c));
+    let tj: [f64; 3] = omega.map(|o| o.dot(&u_c));
+    let q = w_c * w_c + t_c * t_c;
+    let grad_tau = std::array::from_fn(|j| 2.0 * (w_c * tj[j] - t_c * wj[j]) / q);
+    let wj_sup: [f64; 3] = std::array::from_fn(|j| wj[j].abs() + om_sup[j] * rho_s + s_sup * rho_om);
+    let tj_sup: [f64; 3] = std::array::from_fn(|j| tj[j].abs() + om_sup[j] * rho_u + u_sup * rho_om);
+    let p: [Vector3<f64>; 3] = std::array::from_fn(|i| cc.v[i].cross(&base_axis(i).cross(&cc.w[i])));
+    let dots = |x: &[Vector3<f64>; 3]| -> [[f64; 3]; 3] { std::array::from_fn(|i| omega.map(|o| x[i].dot(&o))) };
+    let (wo, vo, po) = (dots(&cc.w), dots(&cc.v), dots(&p));
+    // omega_k . C omega_j = sum_i (v0_i . omega_k)(v_i . omega_j), and likewise D with g_i.
+    let (v0o, go) = (dots(&n.v0), dots(&n.g));
+    let d1 = cc.d1;
+    let oxd = omega.map(|o| o.cross(&d1));
     let d0 = n.d0;
-    let (wm, tm) = (w_b.sup(), t_b.sup());
     let mut hd = [[0.0; 3]; 3];
     let mut ht = [[0.0; 3]; 3];
     for j in 0..3 {
         for k in j..3 {
-            let y: [Ball1; 3] = std::array::from_fn(|i| {
-                let mut yi = wo[i][k].mul(vo[i][j]);
-                if i == j {
-                    yi = yi.add(po[j][k]);
-                }
-                if i == k {
-                    yi = yi.add(po[i][j]);
-                }
-                yi
-            });
-            let y = Ball3::new(Vector3::new(y[0].c, y[1].c, y[2].c), (y[0].r * y[0].r + y[1].r * y[1].r + y[2].r * y[2].r).sqrt());
-            let dw = inv_b.apply(&y);
-            let h = dw.cross(&d1).add(&omega[j].cross(&oxd[k]));
-            let ph = h.c - d0 * d0.dot(&h.c);
+            let mut y = Vector3::from_fn(|i, _| wo[i][k] * vo[i][j]);
+            y[j] += po[j][k];
+            y[k] += po[k][j];
+            let dw = inv * y;
+            let rho_dw = a0 * rho_y + rho_inv * (y.norm() + rho_y);
+            let dw_sup = dw.norm() + rho_dw;
+            let (oj, ok) = (om_sup[j], om_sup[k]);
+            // d_jk d1 = (d_k omega_j) x d1 + omega_j x (omega_k x d1).
+            let h = dw.cross(&d1) + omega[j].cross(&oxd[k]);
+            let rho_h = dw_sup * rot + rho_dw + oj * ok * rot + 2.0 * oj * rho_om + ok * rho_om;
+            let ph = h - d0 * d0.dot(&h);
+            // omega_k . C omega_j (|C|, |D| <= 1, moving by at most rot) and omega_j . omega_k.
+            let rho_quad = (oj + ok) * rho_om + oj * ok * rot;
+            let rho_oo = (oj + ok) * rho_om;
             let oo = omega[j].dot(&omega[k]);
-            let wjk = dw.dot(&s_b).add(omega[k].dot(&c_b.apply(&omega[j]))).sub(oo.mul(Ball1::new(w_b.c - 1.0, w_b.r)));
-            let tjk = dw.dot(&u_b).add(omega[k].dot(&d_b.apply(&omega[j]))).sub(oo.mul(t_b));
+            let (mut quad_c, mut quad_d) = (0.0, 0.0);
+            for i in 0..3 {
+                quad_c += v0o[i][k] * vo[i][j];
+                quad_d += go[i][k] * vo[i][j];
+            }
+            let wjk = dw.dot(&s_c) + quad_c - oo * (w_c - 1.0);
+            let tjk = dw.dot(&u_c) + quad_d - oo * t_c;
+            let wjk_sup = wjk.abs() + dw_sup * rho_s + s_sup * rho_dw + rho_quad + oj * ok * rho_w + 3.0 * rho_oo;
+            let tjk_sup = tjk.abs() + dw_sup * rho_u + u_sup * rho_dw + rho_quad + oj * ok * rho_t + t_sup * rho_oo;
             // tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2].
-            let num = wj[k].sup() * tj[j].sup() + wm * tjk.sup() + tj[k].sup() * wj[j].sup() + tm * wjk.sup();
-            let cross_term = (wm * tj[j].sup() + tm * wj[j].sup()) * 2.0 * (wm * wj[k].sup() + tm * tj[k].sup());
-            let bound_t = 2.0 * (num / n_min + cross_term / (n_min * n_min));
-            let bound_d = ph.norm() + h.r;
-            hd[j][k] = bound_d * (1.0 + MARGIN);
+            let num = wj_sup[k] * tj_sup[j] + w_sup * tjk_sup + tj_sup[k] * wj_sup[j] + t_sup * wjk_sup;
+            let cross_term = (w_sup * tj_sup[j] + t_sup * wj_sup[j]) * 2.0 * (w_sup * wj_sup[k] + t_sup * tj_sup[k]);
+            hd[j][k] = (ph.norm() + rho_h) * (1.0 + MARGIN);
             hd[k][j] = hd[j][k];
-            ht[j][k] = bound_t * (1.0 + MARGIN);
+            ht[j][k] = 2.0 * (num / n_min + cross_term / (n_min * n_min)) * (1.0 + MARGIN);
             ht[k][j] = ht[j][k];
         }
     }
-    Ok(Enclosure { center: cc, omega: omega.map(|o| o.c), grad_tau, hd, ht })
+    Ok(Enclosure { center: cc, omega, grad_tau, hd, ht })
+}
+
+/// An upper bound of the spectral norm: `min(|m|_F, sqrt(|m|_1 |m|_inf))`.
+fn spectral_norm_bound(m: &Matrix3<f64>) -> f64 {
+    let col_sum = (0..3).map(|j| m.column(j).abs().sum()).fold(0.0, f64::max);
+    let row_sum = (0..3).map(|i| m.row(i).abs().sum()).fold(0.0, f64::max);
+    m.norm().min((col_sum * row_sum).sqrt())
 }
 
 /// `sum_jk m_jk r_j r_k / 2`, the remainder of a first-order model on a region.

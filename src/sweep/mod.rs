@@ -5,7 +5,6 @@
 //! summarises it. Parallel over pixels (rayon); each pixel is computed alone and in a fixed
 //! order, so results are bitwise identical for any thread count.
 
-pub mod ball;
 pub mod certified;
 pub mod compare;
 pub mod method;
