@@ -86,13 +86,14 @@ pub fn joint_from_intermediate_axis(i: usize, w: &Vector3<f64>) -> f64 {
 
 /// The base T&T frame `Q = [x_B y_B z_B]`.
 pub fn tt_frame() -> Rotation3<f64> {
-    let s2 = std::f64::consts::SQRT_2;
-    let s3 = 3f64.sqrt();
-    let s6 = 6f64.sqrt();
+    // 1/sqrt2, 1/sqrt3, 1/sqrt6 and 2/sqrt6 (constants: no square roots per call).
+    const S2: f64 = std::f64::consts::FRAC_1_SQRT_2;
+    const S3: f64 = 0.577_350_269_189_625_8;
+    const S6: f64 = 0.408_248_290_463_863_1;
     Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-        Vector3::new(2.0 / s6, -1.0 / s6, -1.0 / s6),
-        Vector3::new(0.0, 1.0 / s2, -1.0 / s2),
-        Vector3::new(1.0 / s3, 1.0 / s3, 1.0 / s3),
+        Vector3::new(2.0 * S6, -S6, -S6),
+        Vector3::new(0.0, S2, -S2),
+        Vector3::new(S3, S3, S3),
     ]))
 }
 
@@ -113,8 +114,11 @@ pub fn camera_axis() -> SymmetryAxis {
 /// assert_relative_eq!(home, nalgebra::Rotation3::identity(), epsilon = 1e-15);
 /// ```
 pub fn orientation_from_tt(tt: TiltTorsion) -> Rotation3<f64> {
+    // R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - phi - sigma0): one product less, and
+    // the sweep calls this once per pixel.
     let q = tt_frame();
-    q * tt.rotation() * rot_z(-SIGMA0) * q.inverse()
+    let shifted = TiltTorsion { sigma: tt.sigma - SIGMA0, ..tt };
+    Rotation3::from_matrix_unchecked(q.matrix() * shifted.rotation().matrix() * q.matrix().transpose())
 }
 
 /// T&T angles of a platform orientation: those of `R_TT = Q^T R Q Rz(sigma0)`.

@@ -396,6 +396,62 @@ struct Step {
     reduced: Region,
 }
 
+/// The vertices of the boxes that cover a region minus its corner cubes, as masks over the
+/// grid of per-axis values `u_j in {-1, -keep, keep, 1}` (indices 0 to 3; vertex
+/// `t0 + 4 t1 + 16 t2`), in coordinates `u_j = s_j Delta_j / r_j` oriented toward the best
+/// vertex `s`. A fixed axis contributes nothing and takes index 0 only. Index: the free axes'
+/// bit set; `[0]` for one candidate vertex (slabs `u_j <= keep`), `[1]` for two opposite
+/// ones (boxes `u_j <= keep`, `u_k >= -keep`, one per pair of free axes).
+const COVER: [[u64; 2]; 8] = {
+    let mut table = [[0u64; 2]; 8];
+    let mut free = 0;
+    while free < 8 {
+        let mut j = 0;
+        while j < 3 {
+            let mut k = 0;
+            while k < 3 {
+                if free >> j & 1 == 1 && free >> k & 1 == 1 {
+                    // Allowed indices per axis, as 4-bit sets.
+                    let mut sets = [0b1001u8; 3];
+                    let mut l = 0;
+                    while l < 3 {
+                        if free >> l & 1 == 0 {
+                            sets[l] = 0b0001;
+                        }
+                        l += 1;
+                    }
+                    let mut slab = sets;
+                    slab[j] = 0b0101;
+                    if j == k {
+                        table[free][0] |= vertices(slab);
+                        sets[j] = 0b0110;
+                    } else {
+                        sets[j] = 0b0101;
+                        sets[k] = 0b1010;
+                    }
+                    table[free][1] |= vertices(sets);
+                }
+                k += 1;
+            }
+            j += 1;
+        }
+        free += 1;
+    }
+    table
+};
+
+const fn vertices(sets: [u8; 3]) -> u64 {
+    let mut mask = 0u64;
+    let mut t = 0;
+    while t < 64 {
+        if sets[0] >> (t & 3) & 1 == 1 && sets[1] >> (t >> 2 & 3) & 1 == 1 && sets[2] >> (t >> 4) & 1 == 1 {
+            mask |= 1 << t;
+        }
+        t += 1;
+    }
+    mask
+}
+
 /// `sin alpha` on a region.
 fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
@@ -420,58 +476,68 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
     // monotone along every axis, and boxes covering the rest, all below the best vertex value.
-    let x_max = xc.norm() + r[0] * mm[0].norm() + r[1] * mm[1].norm() + r[2] * mm[2].norm();
+    let mm_norm = mm.map(|m| m.norm());
+    let x_max = xc.norm() + r[0] * mm_norm[0] + r[1] * mm_norm[1] + r[2] * mm_norm[2];
+    let mut gram = [[0.0; 3]; 3];
+    for j in 0..3 {
+        for k in 0..3 {
+            gram[j][k] = mm[j].dot(&mm[k]);
+        }
+    }
+    let xc_mm = mm.map(|m| xc.dot(&m));
+    let free_bits = (0..3).filter(|&j| r[j] > 0.0).fold(0usize, |bits, j| bits | 1 << j);
     let monotone_at = |sv: [f64; 3], lambda: f64| {
         (0..3).filter(|&j| r[j] > 0.0).all(|j| {
             let sj = sv[j];
-            let mut xi = sj * xc.dot(&mm[j]);
+            let mut xi = sj * xc_mm[j];
             for k in 0..3 {
-                let ck = sv[k] * sj * mm[k].dot(&mm[j]);
+                let ck = sv[k] * sj * gram[k][j];
                 xi += r[k] * if ck >= 0.0 { (1.0 - lambda) * ck } else { ck };
             }
             let de = variation(&e.hd, &r, j);
-            let err = x_max * de + rem * (mm[j].norm() + de);
-            xi - err > MARGIN * mm[j].norm() * x_max
+            let err = x_max * de + rem * (mm_norm[j] + de);
+            xi - err > MARGIN * mm_norm[j] * x_max
         })
     };
-    // Whether the linear model plus the remainder stays below `value` on a box given per axis
-    // as [lo, hi] in units of r_j (the model's norm is largest at a vertex).
-    let box_below = |iv: [[f64; 2]; 3], value: f64| {
+    // Whether the linear model plus the remainder stays below `value` on the boxes whose
+    // vertices are `mask` (the model's norm is largest at a vertex of each).
+    let below = |mask: u64, keep: f64, value: f64| {
         let room = value * (1.0 - MARGIN) - rem;
         if !(room > 0.0) {
             return false;
         }
         let room2 = room * room;
-        SIGNS.iter().all(|s| {
-            let pick = |j: usize| r[j] * if s[j] > 0.0 { iv[j][1] } else { iv[j][0] };
-            lin2([pick(0), pick(1), pick(2)]) < room2
-        })
+        let u = [-1.0, -keep, keep, 1.0];
+        let mut a = [[Vector3::zeros(); 4]; 3];
+        for j in 0..3 {
+            for t in 0..4 {
+                a[j][t] = mm[j] * (best_s[j] * r[j] * u[t]);
+            }
+        }
+        let mut m = mask;
+        while m != 0 {
+            let t = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if !((xc + a[0][t & 3] + a[1][t >> 2 & 3] + a[2][t >> 4]).norm_squared() < room2) {
+                return false;
+            }
+        }
+        true
     };
-    let signed = |sj: f64, a: f64, b: f64| if sj > 0.0 { [a, b] } else { [-b, -a] };
-    let free: Vec<usize> = (0..3).filter(|&j| r[j] > 0.0).collect();
     let opposite = best_s.map(|x| -x);
+    // Around the nominal (x_c = 0 to rounding) the opposite vertex ties: one candidate cannot do.
+    let symmetric = xc.norm() <= rem;
     let mut other: Option<Config> = None;
     for lambda in [0.5, 0.1, 0.01] {
         if !monotone_at(best_s, lambda) {
             continue;
         }
         let keep = 1.0 - lambda;
-        // One candidate: the rest is covered by slabs s_j delta_j <= (1 - lambda) r_j. Around
-        // the nominal (x_c = 0 to rounding) the opposite vertex ties, so this cannot succeed.
-        let symmetric = xc.norm() <= rem;
-        let slabs = !symmetric
-            && free.iter().all(|&j| {
-                let mut iv = [[-1.0, 1.0]; 3];
-                iv[j] = signed(best_s[j], -1.0, keep);
-                box_below(iv, step.lower)
-            });
-        if slabs {
+        if !symmetric && below(COVER[free_bits][0], keep, step.lower) {
             step.upper = step.lower;
             step.exact = true;
             return Ok(step);
         }
-        // Two opposite candidates: the rest is covered by the boxes, one per pair (j, k), with
-        // s_j delta_j <= (1 - lambda) r_j and s_k delta_k >= -(1 - lambda) r_k.
         if !monotone_at(opposite, lambda) {
             continue;
         }
@@ -479,20 +545,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             other = Some(config(n, trig, region.vertex(opposite))?);
         }
         let o = other.as_ref().expect("just set");
-        let top = step.lower.max(o.sin_alpha);
-        let rest = free.iter().all(|&j| {
-            free.iter().all(|&k| {
-                let mut iv = [[-1.0, 1.0]; 3];
-                if j == k {
-                    iv[j] = signed(best_s[j], -keep, keep);
-                } else {
-                    iv[j] = signed(best_s[j], -1.0, keep);
-                    iv[k] = signed(best_s[k], -keep, 1.0);
-                }
-                box_below(iv, top)
-            })
-        });
-        if rest {
+        if below(COVER[free_bits][1], keep, step.lower.max(o.sin_alpha)) {
             if o.sin_alpha > step.lower {
                 step.lower = o.sin_alpha;
                 step.at = o.offsets;
@@ -575,6 +628,12 @@ fn search(
     to_rad: impl Fn(f64) -> f64,
 ) -> Result<Search, LeftAssemblyMode> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    // Most pixels are settled exactly on the whole box: no queue for them.
+    if let Some(Ok(s)) = root.map(|e| step(e, &full)) {
+        if s.exact {
+            return Ok(Search { lower: s.lower, at: s.at, upper: s.lower, converged: true });
+        }
+    }
     let mut best = Search { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false };
     let mut open = BinaryHeap::new();
     open.push(Open { upper: f64::INFINITY, region: full });

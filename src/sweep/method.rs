@@ -2,7 +2,8 @@
 //! piece of the sweep ([`Maximizer`]), with the paper's grid and the box's corners.
 
 use crate::agile_eye::dk::solve_platform_axes;
-use crate::agile_eye::{Joints, base_axis, platform_axes};
+use crate::agile_eye::ik::LEG_SINGULAR_SINE;
+use crate::agile_eye::{Joints, base_axis, joint_from_intermediate_axis, platform_axes};
 use crate::rotation_error::HalfTangents;
 use nalgebra::{Rotation3, Vector3};
 
@@ -49,8 +50,6 @@ impl BoxLocation {
 /// A nominal pose prepared for fast evaluation of the error pair of perturbed poses.
 #[derive(Clone, Copy, Debug)]
 pub struct Nominal {
-    /// Nominal joints, radians (for reporting: perturbed poses are computed from `w0`).
-    pub q0: Joints,
     /// Joint-error half-width, radians.
     pub eps: f64,
     /// Working-mode signs `eps_i`.
@@ -80,18 +79,31 @@ pub struct LeftAssemblyMode;
 pub const SAMPLE_SINGULAR_SINE: f64 = 1e-9;
 
 impl Nominal {
-    /// Prepares the nominal pose `r0` with joints `q0` (in working mode `signs`) and the
-    /// unit axis of symmetry `axis` in the platform frame.
-    pub fn new(r0: &Rotation3<f64>, q0: Joints, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Self {
+    /// Prepares the nominal pose `r0` in working mode `signs`, with the unit axis of symmetry
+    /// `axis` in the platform frame. Its intermediate axes are the inverse kinematics',
+    /// `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|`; `None` where a leg is serially singular
+    /// (`|u_i x v0_i| < LEG_SINGULAR_SINE`, where the IK is undefined).
+    pub fn new(r0: &Rotation3<f64>, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Option<Self> {
         let v0 = platform_axes(r0);
         let d0 = r0 * axis;
         let g = v0.map(|v| d0.cross(&v));
-        let w0: [Vector3<f64>; 3] = std::array::from_fn(|i| {
+        let mut w0 = [Vector3::zeros(); 3];
+        let mut uw0 = [Vector3::zeros(); 3];
+        for i in 0..3 {
             let n = base_axis(i).cross(&v0[i]);
-            n * (signs[i] / n.norm())
-        });
-        let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
-        Nominal { q0, eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0 }
+            let s = n.norm();
+            if !(s >= LEG_SINGULAR_SINE) {
+                return None;
+            }
+            w0[i] = n * (signs[i] / s);
+            uw0[i] = base_axis(i).cross(&w0[i]);
+        }
+        Some(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0 })
+    }
+
+    /// The nominal joint angles, in `(-pi, pi]` (those of [`crate::agile_eye::inverse_kinematics`]).
+    pub fn joints(&self) -> Joints {
+        std::array::from_fn(|i| joint_from_intermediate_axis(i, &self.w0[i]))
     }
 
     /// The intermediate axis of leg `i` with its joint turned from the nominal by an offset

@@ -17,7 +17,7 @@ pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, Pixel
 pub use raster::Raster;
 pub use stats::SliceStats;
 
-use crate::agile_eye::{WorkingMode, camera_axis, inverse_kinematics, orientation_from_tt};
+use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_tt};
 use crate::tilt_torsion::TiltTorsion;
 use rayon::prelude::*;
 
@@ -121,9 +121,8 @@ impl Slice {
 /// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
 /// `None` where the pose itself is singular (its IK is undefined).
 pub fn nominal_at(tt: TiltTorsion, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-    let r0 = orientation_from_tt(tt);
-    let q0 = inverse_kinematics(&r0, mode).ok()?;
-    Some(Nominal::new(&r0, q0, eps, mode.signs(), &camera_axis().axis().into_inner()))
+    static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> = std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
+    Nominal::new(&orientation_from_tt(tt), eps, mode.signs(), &AXIS)
 }
 
 /// Computes the slice of torsion `sigma_deg` (degrees) with `method`, calling `progress(n)` as pixels complete (from any
