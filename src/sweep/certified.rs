@@ -68,7 +68,7 @@ struct Trig {
     plus: (f64, f64),
     minus: (f64, f64),
     solves: std::cell::Cell<u64>,
-    corners: std::cell::RefCell<[Option<Config>; 8]>,
+    corners: std::cell::RefCell<[Option<Sample>; 8]>,
 }
 
 impl Trig {
@@ -111,12 +111,10 @@ impl Trig {
     }
 }
 
-/// A configuration of the box: joint offsets and the exact DK there.
-#[derive(Clone, Debug)]
-struct Config {
+/// The measures at a joint offset of the box, from the exact DK there.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
     offsets: [f64; 3],
-    w: [Vector3<f64>; 3],
-    v: [Vector3<f64>; 3],
     /// `|d0 x d1|^2`, `|d0 x d1| = sin alpha` and `1 + d0 . d1`.
     sin2: f64,
     sin_alpha: f64,
@@ -125,10 +123,9 @@ struct Config {
     /// real part and its scaled twist `t = (sum v0_i x v_i) . d0`.
     qw: f64,
     t: f64,
-    d1: Vector3<f64>,
 }
 
-impl Config {
+impl Sample {
     /// `2 atan(tan(alpha/2))`, through the same operations as the grid.
     fn alpha(&self) -> f64 {
         let t2 = self.sin2 / (self.cos1 * self.cos1);
@@ -142,43 +139,55 @@ impl Config {
     }
 }
 
-fn config(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    if offsets == [0.0; 3] {
-        // The nominal pose itself: its DK is known.
-        return Ok(measures(n, offsets, n.w0, n.v0));
-    }
+/// A region's center: its sample, with the axes and the camera axis `d1` there.
+#[derive(Clone, Debug)]
+struct Config {
+    s: Sample,
+    w: [Vector3<f64>; 3],
+    v: [Vector3<f64>; 3],
+    d1: Vector3<f64>,
+}
+
+/// The sample at `offsets` (the corners of the whole box are solved once per pixel).
+fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAssemblyMode> {
     let corner = trig.corner(&offsets);
     if let Some(k) = corner {
-        if let Some(c) = &trig.corners.borrow()[k] {
-            return Ok(c.clone());
+        if let Some(c) = trig.corners.borrow()[k] {
+            return Ok(c);
         }
     }
-    let c = solve(n, trig, offsets)?;
+    let c = solve(n, trig, offsets)?.s;
     if let Some(k) = corner {
-        trig.corners.borrow_mut()[k] = Some(c.clone());
+        trig.corners.borrow_mut()[k] = Some(c);
     }
     Ok(c)
 }
 
+/// The configuration at `offsets`; at the nominal pose itself its DK is known.
 fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
+    if offsets == [0.0; 3] {
+        return Ok(measures(n, offsets, n.w0, n.v0));
+    }
     let w = trig.axes(n, &offsets);
     trig.solves.set(trig.solves.get() + 1);
     let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
     let c = measures(n, offsets, w, v);
     // The grid's criteria, so that both methods call the same pixels singular.
-    if !(c.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+    if !(c.s.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
         return Err(LeftAssemblyMode);
     }
     Ok(c)
 }
 
 /// The configuration with axes `w`, `v`, and its measures, through the grid's operations.
+#[inline(always)]
 fn measures(n: &Nominal, offsets: [f64; 3], w: [Vector3<f64>; 3], v: [Vector3<f64>; 3]) -> Config {
     let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
     let sin2 = n.d0.cross(&d1).norm_squared();
-    Config { offsets, w, v, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t, d1 }
+    let s = Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t };
+    Config { s, w, v, d1 }
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).
@@ -255,7 +264,7 @@ struct Enclosure {
 /// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
 /// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
 fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
-    let cc = config(n, trig, region.c)?;
+    let cc = solve(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
     let inv = a_mat.try_inverse().ok_or(LeftAssemblyMode)?;
@@ -303,7 +312,7 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     let u_c: Vector3<f64> = (0..3).map(|i| cc.v[i].cross(&n.g[i])).sum();
     let (rho_s, rho_u) = (3.0 * rot, g_sum * rot);
     let (s_sup, u_sup) = (s_c.norm() + rho_s, u_c.norm() + rho_u);
-    let (w_c, t_c) = (cc.qw, cc.t);
+    let (w_c, t_c) = (cc.s.qw, cc.s.t);
     let (rho_w, rho_t) = (3.0 * rot, g_sum * rot);
     let w_lo = w_c - rho_w;
     if !(w_lo > 0.0) {
@@ -317,11 +326,18 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     let grad_tau = std::array::from_fn(|j| 2.0 * (w_c * tj[j] - t_c * wj[j]) / q);
     let wj_sup: [f64; 3] = std::array::from_fn(|j| wj[j].abs() + om_sup[j] * rho_s + s_sup * rho_om);
     let tj_sup: [f64; 3] = std::array::from_fn(|j| tj[j].abs() + om_sup[j] * rho_u + u_sup * rho_om);
-    let p: [Vector3<f64>; 3] = std::array::from_fn(|i| cc.v[i].cross(&base_axis(i).cross(&cc.w[i])));
-    let dots = |x: &[Vector3<f64>; 3]| -> [[f64; 3]; 3] { std::array::from_fn(|i| omega.map(|o| x[i].dot(&o))) };
-    let (wo, vo, po) = (dots(&cc.w), dots(&cc.v), dots(&p));
-    // omega_k . C omega_j = sum_i (v0_i . omega_k)(v_i . omega_j), and likewise D with g_i.
-    let (v0o, go) = (dots(&n.v0), dots(&n.g));
+    // Dot products of w_i, v_i, p_i = v_i x (u_i x w_i), v0_i and g_i with omega_k.
+    let (mut wo, mut vo, mut po, mut v0o, mut go) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+    for i in 0..3 {
+        let p = cc.v[i].cross(&base_axis(i).cross(&cc.w[i]));
+        for k in 0..3 {
+            wo[i][k] = cc.w[i].dot(&omega[k]);
+            vo[i][k] = cc.v[i].dot(&omega[k]);
+            po[i][k] = p.dot(&omega[k]);
+            v0o[i][k] = n.v0[i].dot(&omega[k]);
+            go[i][k] = n.g[i].dot(&omega[k]);
+        }
+    }
     let d1 = cc.d1;
     let oxd = omega.map(|o| o.cross(&d1));
     let d0 = n.d0;
@@ -344,6 +360,7 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
             let rho_quad = (oj + ok) * rho_om + oj * ok * rot;
             let rho_oo = (oj + ok) * rho_om;
             let oo = omega[j].dot(&omega[k]);
+            // omega_k . C omega_j = sum_i (v0_i . omega_k)(v_i . omega_j), likewise D with g_i.
             let (mut quad_c, mut quad_d) = (0.0, 0.0);
             for i in 0..3 {
                 quad_c += v0o[i][k] * vo[i][j];
@@ -472,7 +489,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     }
     let best = best2.sqrt();
     let at = region.vertex(best_s);
-    let vc = config(n, trig, at)?;
+    let vc = sample(n, trig, at)?;
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
     // monotone along every axis, and boxes covering the rest, all below the best vertex value.
@@ -527,7 +544,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     let opposite = best_s.map(|x| -x);
     // Around the nominal (x_c = 0 to rounding) the opposite vertex ties: one candidate cannot do.
     let symmetric = xc.norm() <= rem;
-    let mut other: Option<Config> = None;
+    let mut other: Option<Sample> = None;
     for lambda in [0.5, 0.1, 0.01] {
         if !monotone_at(best_s, lambda) {
             continue;
@@ -542,7 +559,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             continue;
         }
         if other.is_none() {
-            other = Some(config(n, trig, region.vertex(opposite))?);
+            other = Some(sample(n, trig, region.vertex(opposite))?);
         }
         let o = other.as_ref().expect("just set");
         if below(COVER[free_bits][1], keep, step.lower.max(o.sin_alpha)) {
@@ -563,7 +580,7 @@ fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f6
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
-    let upper = sign * cc.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + remainder(&e.ht, &r);
+    let upper = sign * cc.s.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + remainder(&e.ht, &r);
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
     for (j, g) in grad.iter().enumerate() {
@@ -574,7 +591,7 @@ fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f6
     }
     let toward = grad.map(|g| if g >= 0.0 { 1.0 } else { -1.0 });
     let at = reduced.vertex(toward);
-    let value = sign * config(n, trig, at)?.tau();
+    let value = sign * sample(n, trig, at)?.tau();
     let exact = reduced.r == [0.0; 3];
     Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced })
 }
@@ -624,7 +641,7 @@ fn search(
     tol: f64,
     floor: f64,
     step: impl Fn(&Enclosure, &Region) -> Result<Step, LeftAssemblyMode>,
-    value: impl Fn(&Config) -> f64,
+    value: impl Fn(&Sample) -> f64,
     to_rad: impl Fn(f64) -> f64,
 ) -> Result<Search, LeftAssemblyMode> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
@@ -679,7 +696,7 @@ fn search(
             let upper = t.upper;
             for s in SIGNS {
                 let at = full.vertex(s);
-                let v = value(&config(n, trig, at)?);
+                let v = value(&sample(n, trig, at)?);
                 if v > best.lower {
                     best.lower = v;
                     best.at = at;
@@ -695,7 +712,7 @@ fn search(
 /// Follows `value` uphill from `start` inside the box `[-eps, eps]^3` (pattern search along
 /// the axes, clamped to the faces, halving the step until it is below 1e-7 eps): the
 /// attained lower bound of a search whose maximum was not proven at a vertex.
-fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Config) -> f64) -> Search {
+fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Sample) -> f64) -> Search {
     let (mut at, mut best) = (start.at, start.lower);
     let mut h = n.eps / 8.0;
     while h > n.eps * 1e-7 {
@@ -707,7 +724,7 @@ fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Config) -> f6
                 if p[j] == at[j] {
                     continue;
                 }
-                if let Ok(c) = config(n, trig, p) {
+                if let Ok(c) = sample(n, trig, p) {
                     let v = value(&c);
                     if v > best {
                         (at, best, moved) = (p, v, true);
@@ -754,13 +771,13 @@ impl Maximizer for Certified {
         let (budget, tol) = (self.budget, self.tol);
         // Where the maximum was bounded but not proven at a point, the lower bound is improved
         // uphill, so that it is never below any sample of the box near it (the grid's, say).
-        let polish = |s: Search, value: &dyn Fn(&Config) -> f64| if s.converged && s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
-        let sin_alpha = |c: &Config| c.sin_alpha;
+        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
+        let sin_alpha = |c: &Sample| c.sin_alpha;
         let a = search(n, &trig, root.as_ref(), budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, &trig, e, r), sin_alpha, asin)?;
         let a = polish(a, &sin_alpha);
         let budget = budget_after(&a);
         let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
-            let value = move |c: &Config| sign * c.tau();
+            let value = move |c: &Sample| sign * c.tau();
             let s = search(n, &trig, root.as_ref(), budget, tol, floor, |e, r| twist_step(n, &trig, e, r, sign), value, |x| x)?;
             Ok(polish(s, &value))
         };
@@ -769,7 +786,7 @@ impl Maximizer for Certified {
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
-        let alpha_lower = config(n, &trig, a.at)?.alpha();
+        let alpha_lower = sample(n, &trig, a.at)?.alpha();
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
         Ok(PixelMax {
             alpha: Extremum { value: alpha_lower, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha_upper) },
