@@ -263,7 +263,7 @@ struct Enclosure {
 /// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
 /// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
 /// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
-fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
+fn enclose(n: &Nominal, trig: &Trig, region: &Region, fine: bool) -> Result<Enclosure, LeftAssemblyMode> {
     let cc = solve(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
@@ -326,6 +326,29 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     let grad_tau = std::array::from_fn(|j| 2.0 * (w_c * tj[j] - t_c * wj[j]) / q);
     let wj_sup: [f64; 3] = std::array::from_fn(|j| wj[j].abs() + om_sup[j] * rho_s + s_sup * rho_om);
     let tj_sup: [f64; 3] = std::array::from_fn(|j| tj[j].abs() + om_sup[j] * rho_u + u_sup * rho_om);
+    let mut hd = [[0.0; 3]; 3];
+    let mut ht = [[0.0; 3]; 3];
+    // tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2].
+    let ht_of = |j: usize, k: usize, wjk_sup: f64, tjk_sup: f64| {
+        let num = wj_sup[k] * tj_sup[j] + w_sup * tjk_sup + tj_sup[k] * wj_sup[j] + t_sup * wjk_sup;
+        let cross_term = (w_sup * tj_sup[j] + t_sup * wj_sup[j]) * 2.0 * (w_sup * wj_sup[k] + t_sup * tj_sup[k]);
+        2.0 * (num / n_min + cross_term / (n_min * n_min)) * (1.0 + MARGIN)
+    };
+    if !fine {
+        // Norm bounds only: |d_k omega_j| <= a (|omega_k| + (1 + sqrt3 |omega_k|) |omega_j|)
+        // (from the formula of y_jk), and the same products with every factor at its sup.
+        for j in 0..3 {
+            for k in j..3 {
+                let (oj, ok) = (om_sup[j], om_sup[k]);
+                let dw_sup = a * (ok + (1.0 + SQRT3 * ok) * oj).min(oj + (1.0 + SQRT3 * oj) * ok);
+                hd[j][k] = (dw_sup + oj * ok) * (1.0 + MARGIN);
+                hd[k][j] = hd[j][k];
+                ht[j][k] = ht_of(j, k, dw_sup * s_sup + 4.0 * oj * ok, dw_sup * u_sup + oj * ok * (1.0 + t_sup));
+                ht[k][j] = ht[j][k];
+            }
+        }
+        return Ok(Enclosure { center: cc, omega, grad_tau, hd, ht });
+    }
     // Dot products of w_i, v_i, p_i = v_i x (u_i x w_i), v0_i and g_i with omega_k.
     let (mut wo, mut vo, mut po, mut v0o, mut go) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
     for i in 0..3 {
@@ -341,8 +364,6 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
     let d1 = cc.d1;
     let oxd = omega.map(|o| o.cross(&d1));
     let d0 = n.d0;
-    let mut hd = [[0.0; 3]; 3];
-    let mut ht = [[0.0; 3]; 3];
     for j in 0..3 {
         for k in j..3 {
             let mut y = Vector3::from_fn(|i, _| wo[i][k] * vo[i][j]);
@@ -370,12 +391,9 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftA
             let tjk = dw.dot(&u_c) + quad_d - oo * t_c;
             let wjk_sup = wjk.abs() + dw_sup * rho_s + s_sup * rho_dw + rho_quad + oj * ok * rho_w + 3.0 * rho_oo;
             let tjk_sup = tjk.abs() + dw_sup * rho_u + u_sup * rho_dw + rho_quad + oj * ok * rho_t + t_sup * rho_oo;
-            // tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2].
-            let num = wj_sup[k] * tj_sup[j] + w_sup * tjk_sup + tj_sup[k] * wj_sup[j] + t_sup * wjk_sup;
-            let cross_term = (w_sup * tj_sup[j] + t_sup * wj_sup[j]) * 2.0 * (w_sup * wj_sup[k] + t_sup * tj_sup[k]);
             hd[j][k] = (ph.norm() + rho_h) * (1.0 + MARGIN);
             hd[k][j] = hd[j][k];
-            ht[j][k] = 2.0 * (num / n_min + cross_term / (n_min * n_min)) * (1.0 + MARGIN);
+            ht[j][k] = ht_of(j, k, wjk_sup, tjk_sup);
             ht[k][j] = ht[j][k];
         }
     }
@@ -669,7 +687,7 @@ fn search(
         let result = match (analysed, root) {
             (1, Some(e)) => step(e, &top.region),
             (1, None) => Err(LeftAssemblyMode),
-            _ => enclose(n, trig, &top.region).and_then(|e| step(&e, &top.region)),
+            _ => enclose(n, trig, &top.region, true).and_then(|e| step(&e, &top.region)),
         };
         match result {
             Ok(s) => {
@@ -749,7 +767,7 @@ fn location(offsets: &[f64; 3], eps: f64) -> BoxLocation {
 pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
     let trig = Trig::new(n);
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-    let e = enclose(n, &trig, &full).ok()?;
+    let e = enclose(n, &trig, &full, true).ok()?;
     let a = alpha_step(n, &trig, &e, &full).ok()?.exact;
     let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s).is_ok_and(|t| t.exact));
     Some((a, b))
@@ -763,7 +781,42 @@ impl Maximizer for Certified {
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let trig = Trig::new(n);
         let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-        let root = enclose(n, &trig, &full).ok();
+        // Most pixels are settled on the whole box with norm bounds; most others with the
+        // finer bounds; the rest are searched.
+        let Ok(crude) = enclose(n, &trig, &full, false) else {
+            return self.search_pixel(n, &trig, None);
+        };
+        if let Some(pixel) = settle(n, &trig, &crude) {
+            return Ok(pixel);
+        }
+        let root = enclose(n, &trig, &full, true).ok();
+        if let Some(pixel) = root.as_ref().and_then(|e| settle(n, &trig, e)) {
+            return Ok(pixel);
+        }
+        self.search_pixel(n, &trig, root.as_ref())
+    }
+}
+
+/// The pixel settled on the whole box `full` with the enclosure `e`, where every measure's
+/// maximum is proven at a vertex.
+fn settle(n: &Nominal, trig: &Trig, e: &Enclosure) -> Option<PixelMax> {
+    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let a = alpha_step(n, trig, e, &full).ok().filter(|s| s.exact)?;
+    let plus = twist_step(n, trig, e, &full, 1.0).ok().filter(|s| s.exact)?;
+    let minus = twist_step(n, trig, e, &full, -1.0).ok().filter(|s| s.exact)?;
+    let beta = if minus.lower > plus.lower { minus } else { plus };
+    let alpha = sample(n, trig, a.at).ok()?.alpha();
+    Some(PixelMax {
+        alpha: Extremum { value: alpha, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha) },
+        beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta.lower) },
+        evaluations: trig.solves.get(),
+        certified: Some(true),
+    })
+}
+
+impl Certified {
+    /// The branch and bound of each measure, from the whole box's enclosure `root`.
+    fn search_pixel(&self, n: &Nominal, trig: &Trig, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
         // Where the root cannot be enclosed, the budget is spent on one measure only: once
         // that fails the pixel is uncertified, and the others take their corners' values.
         let budget_after = |s: &Search| if s.converged { self.budget } else { 1 };
@@ -771,14 +824,14 @@ impl Maximizer for Certified {
         let (budget, tol) = (self.budget, self.tol);
         // Where the maximum was bounded but not proven at a point, the lower bound is improved
         // uphill, so that it is never below any sample of the box near it (the grid's, say).
-        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, &trig, s, value) } else { s };
+        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, trig, s, value) } else { s };
         let sin_alpha = |c: &Sample| c.sin_alpha;
-        let a = search(n, &trig, root.as_ref(), budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, &trig, e, r), sin_alpha, asin)?;
+        let a = search(n, trig, root, budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, trig, e, r), sin_alpha, asin)?;
         let a = polish(a, &sin_alpha);
         let budget = budget_after(&a);
         let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
             let value = move |c: &Sample| sign * c.tau();
-            let s = search(n, &trig, root.as_ref(), budget, tol, floor, |e, r| twist_step(n, &trig, e, r, sign), value, |x| x)?;
+            let s = search(n, trig, root, budget, tol, floor, |e, r| twist_step(n, trig, e, r, sign), value, |x| x)?;
             Ok(polish(s, &value))
         };
         let plus = twist(1.0, f64::NEG_INFINITY, budget)?;
@@ -786,7 +839,7 @@ impl Maximizer for Certified {
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
-        let alpha_lower = sample(n, &trig, a.at)?.alpha();
+        let alpha_lower = sample(n, trig, a.at)?.alpha();
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
         Ok(PixelMax {
             alpha: Extremum { value: alpha_lower, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha_upper) },
