@@ -156,7 +156,7 @@ fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAss
             return Ok(c);
         }
     }
-    let c = solve(n, trig, offsets)?.s;
+    let c = if offsets == [0.0; 3] { measures(n, offsets, &n.v0).0 } else { measures(n, offsets, &solve_axes(n, trig, &trig.axes(n, &offsets))?).0 };
     if let Some(k) = corner {
         trig.corners.borrow_mut()[k] = Some(c);
     }
@@ -165,29 +165,37 @@ fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAss
 
 /// The configuration at `offsets`; at the nominal pose itself its DK is known.
 fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    if offsets == [0.0; 3] {
-        return Ok(measures(n, offsets, n.w0, n.v0));
-    }
-    let w = trig.axes(n, &offsets);
-    trig.solves.set(trig.solves.get() + 1);
-    let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
-    let c = measures(n, offsets, w, v);
-    // The grid's criteria, so that both methods call the same pixels singular.
-    if !(c.s.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
-        return Err(LeftAssemblyMode);
-    }
-    Ok(c)
+    let (w, v) = if offsets == [0.0; 3] {
+        (n.w0, n.v0)
+    } else {
+        let w = trig.axes(n, &offsets);
+        (w, solve_axes(n, trig, &w)?)
+    };
+    let (s, d1) = measures(n, offsets, &v);
+    Ok(Config { s, w, v, d1 })
 }
 
-/// The configuration with axes `w`, `v`, and its measures, through the grid's operations.
+/// The DK's platform axes for intermediate axes `w`, with the grid's criteria of a valid
+/// sample, so that both methods call the same pixels singular.
 #[inline(always)]
-fn measures(n: &Nominal, offsets: [f64; 3], w: [Vector3<f64>; 3], v: [Vector3<f64>; 3]) -> Config {
+fn solve_axes(n: &Nominal, trig: &Trig, w: &[Vector3<f64>; 3]) -> Result<[Vector3<f64>; 3], LeftAssemblyMode> {
+    trig.solves.set(trig.solves.get() + 1);
+    let (v, min_sine) = solve_platform_axes(w, &n.signs).ok_or(LeftAssemblyMode)?;
+    let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
+    if !(qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+        return Err(LeftAssemblyMode);
+    }
+    Ok(v)
+}
+
+/// The measures at platform axes `v`, through the grid's operations, and the camera axis.
+#[inline(always)]
+fn measures(n: &Nominal, offsets: [f64; 3], v: &[Vector3<f64>; 3]) -> (Sample, Vector3<f64>) {
     let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
     let sin2 = n.d0.cross(&d1).norm_squared();
-    let s = Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t };
-    Config { s, w, v, d1 }
+    (Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t }, d1)
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).
@@ -475,6 +483,34 @@ const COVER: [[u64; 2]; 8] = {
     table
 };
 
+/// `COVER[free][1]` with one vertex of each opposite pair `u`, `-u` (index `t_j -> 3 - t_j` on
+/// the free axes): where the model is odd (`x_c` folded into the remainder) its norm is even.
+const COVER_HALF: [u64; 8] = {
+    let mut table = [0u64; 8];
+    let mut free = 0;
+    while free < 8 {
+        let mut t = 0;
+        while t < 64 {
+            if COVER[free][1] >> t & 1 == 1 {
+                let mut mirror = 0;
+                let mut j = 0;
+                while j < 3 {
+                    let tj = t >> (2 * j) & 3;
+                    let mj = if free >> j & 1 == 1 { 3 - tj } else { tj };
+                    mirror |= mj << (2 * j);
+                    j += 1;
+                }
+                if t <= mirror {
+                    table[free] |= 1 << t;
+                }
+            }
+            t += 1;
+        }
+        free += 1;
+    }
+    table
+};
+
 const fn vertices(sets: [u8; 3]) -> u64 {
     let mut mask = 0u64;
     let mut t = 0;
@@ -535,9 +571,10 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
         })
     };
     // Whether the linear model plus the remainder stays below `value` on the boxes whose
-    // vertices are `mask` (the model's norm is largest at a vertex of each).
-    let below = |mask: u64, keep: f64, value: f64| {
-        let room = value * (1.0 - MARGIN) - rem;
+    // vertices are `mask` (the model's norm is largest at a vertex of each), with `center`
+    // the model's value at the region's center and `slack` added to the remainder.
+    let below = |mask: u64, keep: f64, value: f64, center: Vector3<f64>, slack: f64| {
+        let room = value * (1.0 - MARGIN) - rem - slack;
         if !(room > 0.0) {
             return false;
         }
@@ -553,7 +590,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
         while m != 0 {
             let t = m.trailing_zeros() as usize;
             m &= m - 1;
-            if !((xc + a[0][t & 3] + a[1][t >> 2 & 3] + a[2][t >> 4]).norm_squared() < room2) {
+            if !((center + a[0][t & 3] + a[1][t >> 2 & 3] + a[2][t >> 4]).norm_squared() < room2) {
                 return false;
             }
         }
@@ -568,7 +605,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             continue;
         }
         let keep = 1.0 - lambda;
-        if !symmetric && below(COVER[free_bits][0], keep, step.lower) {
+        if !symmetric && below(COVER[free_bits][0], keep, step.lower, xc, 0.0) {
             step.upper = step.lower;
             step.exact = true;
             return Ok(step);
@@ -580,7 +617,14 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
             other = Some(sample(n, trig, region.vertex(opposite))?);
         }
         let o = other.as_ref().expect("just set");
-        if below(COVER[free_bits][1], keep, step.lower.max(o.sin_alpha)) {
+        // Around the nominal the model is odd up to x_c: half the vertices do.
+        let top = step.lower.max(o.sin_alpha);
+        let rest = if symmetric {
+            below(COVER_HALF[free_bits], keep, top, Vector3::zeros(), xc.norm())
+        } else {
+            below(COVER[free_bits][1], keep, top, xc, 0.0)
+        };
+        if rest {
             if o.sin_alpha > step.lower {
                 step.lower = o.sin_alpha;
                 step.at = o.offsets;
@@ -678,7 +722,7 @@ fn search(
         // A search that has not brought its bound within a factor STALL of what it attained
         // after a quarter of its budget is next to a singularity: the rest would be spent
         // in vain, so it stops there.
-        let stalled = analysed == budget / 4 && !(to_rad(top.upper) <= STALL * to_rad(best.lower.max(floor)));
+        let stalled = analysed == budget / 16 && !(to_rad(top.upper) <= STALL * to_rad(best.lower.max(floor)));
         if done(top.upper, best.lower) || analysed >= budget || stalled {
             open.push(top);
             break;
