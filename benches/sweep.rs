@@ -4,7 +4,7 @@
 
 use divan::counter::ItemsCount;
 use rotacc::agile_eye::WorkingMode;
-use rotacc::sweep::{Corners, Grid, Maximizer, Raster, SweepParams, sweep_slice};
+use rotacc::sweep::{Corners, Grid, Maximizer, Pixel, Raster, SweepParams, sweep_slice};
 
 fn main() {
     divan::main();
@@ -19,8 +19,10 @@ fn params(pixels: usize) -> SweepParams {
     }
 }
 
+/// The sweep alone (no statistics): the DK evaluations it spent.
 fn run(p: &SweepParams, m: &dyn Maximizer) -> u64 {
-    p.sigmas_deg.iter().map(|&s| sweep_slice(p, s, m, &|_| {}).stats().evaluations).sum()
+    let evaluations = |pixel: &Pixel| if let Pixel::Valid(max) = pixel { max.evaluations } else { 0 };
+    p.sigmas_deg.iter().map(|&s| sweep_slice(p, s, m, &|_| {}).pixels.iter().map(evaluations).sum::<u64>()).sum()
 }
 
 /// Grid N = 11 on one 61 x 61 slice (sigma = 0): the inner loop's rate.
@@ -48,10 +50,11 @@ fn default_sweep_corners(bencher: divan::Bencher) {
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Corners));
 }
 
-/// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's).
-#[divan::bench(sample_count = 5, sample_size = 1)]
-fn default_sweep_certified(bencher: divan::Bencher) {
+/// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's),
+/// with the default budget of 256 regions per measure and pixel, and with 16.
+#[divan::bench(sample_count = 5, sample_size = 1, args = [256, 16])]
+fn default_sweep_certified(bencher: divan::Bencher, budget: usize) {
     let p = params(181);
-    let m = rotacc::sweep::Certified::default();
+    let m = rotacc::sweep::Certified { budget, ..rotacc::sweep::Certified::default() };
     bencher.bench(|| run(&p, &m));
 }

@@ -55,14 +55,16 @@ fn certified_is_never_below_the_grid() {
 fn dense_sampling_never_beats_the_upper_bound() {
     let mut rng = common::rng(40);
     let p = params(41, 0.01);
-    let mut checked = 0;
-    // sigma = 0 has its singular crosses inside the disc: pixels next to them are included.
-    for sigma_deg in [0.0, 90.0] {
+    let (mut checked, mut bisected) = (0, 0);
+    // sigma = 0 has its singular crosses inside the disc and sigma = 120 the C- curves:
+    // every pixel certified after bisection (more than 8 DK solves) is included.
+    for sigma_deg in [0.0, 90.0, 120.0] {
         let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
-        for (i, m) in valid(&cert).into_iter().step_by(23) {
-            if m.certified != Some(true) {
+        for (k, (i, m)) in valid(&cert).into_iter().enumerate() {
+            if m.certified != Some(true) || !(k % 23 == 0 || m.evaluations > 8) {
                 continue;
             }
+            bisected += (m.evaluations > 8) as usize;
             let tt = cert.tt_at(i).unwrap();
             let n = nominal_at(tt, p.eps, p.mode).unwrap();
             let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
@@ -85,7 +87,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
             checked += 1;
         }
     }
-    assert!(checked >= 40, "only {checked} pixels checked");
+    assert!(checked >= 60 && bisected >= 10, "only {checked} pixels checked, {bisected} of them bisected");
 }
 
 #[test]
@@ -106,18 +108,21 @@ fn near_singularities_pixels_are_flagged_not_certified() {
 
 #[test]
 fn most_pixels_are_settled_exactly_without_bisection() {
-    // The fast path: the root box's certificates close both measures at once (4 to 5 DK
-    // solves). Losing it would not change any value, only the speed: this guards it.
+    // The fast path: the whole box's certificates close both measures at once (2 to 4 DK
+    // solves). Losing it would not change any value, only the speed: this guards it. On the
+    // default raster 99.7 % of sigma = 60 and 79 % of sigma = 120 are settled so.
     let p = params(41, 0.01);
-    let (mut both, mut total) = (0, 0);
-    for i in 0..p.raster.len() {
-        let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
-        let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, 60f64.to_radians());
-        let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
-        total += 1;
-        if rotacc::sweep::certified::root_exactness(&n) == Some((true, true)) {
-            both += 1;
+    for (sigma_deg, share) in [(60.0, 0.95), (120.0, 0.70)] {
+        let (mut both, mut total) = (0, 0);
+        for i in 0..p.raster.len() {
+            let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
+            let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, f64::to_radians(sigma_deg));
+            let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
+            total += 1;
+            if rotacc::sweep::certified::root_exactness(&n) == Some((true, true)) {
+                both += 1;
+            }
         }
+        assert!(both as f64 >= total as f64 * share, "sigma {sigma_deg}: only {both} of {total} pixels exact at the root");
     }
-    assert!(both * 100 >= total * 75, "only {both} of {total} pixels exact at the root");
 }

@@ -15,8 +15,12 @@
 //!    `omega_j = J e_j` of the region in a ball around its value at `c`; the exact formulas of
 //!    the second derivatives of the camera axis `d1` and of the twist angle `tau`
 //!    (`beta = |tau|`), evaluated in ball arithmetic, bound them per pair of joints on the
-//!    region: `Hd_jk`, `Ht_jk` (see [`enclose`]). Their centers are exact, so the bounds are
-//!    within a factor `1 + O(a^2 |r|)` of the true second derivatives at `c`.
+//!    region: `Hd_jk`, `Ht_jk` (see [`enclose`]). Their centers are exact and their radii
+//!    first order in `|r|`: over the poses of two test slices their excess over the true
+//!    second derivatives is, at the median, a third (`d1`) and two thirds (`tau`) of the largest
+//!    one, against 12 and 24 times it for norm bounds alone (`|omega_j|`, `|A^-1|`), which are
+//!    tried first on the whole box as they cost less than half as much (1.7k against 3.7k
+//!    instructions per enclosure, counted with callgrind).
 //! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
 //!    `tau` equal their first-order Taylor models up to `sum_jk Hd_jk r_j r_k / 2` (resp.
 //!    `Ht`); the model's maximum over the region is at a vertex, which gives the upper bound.
@@ -73,10 +77,22 @@ struct Trig {
 
 impl Trig {
     fn new(n: &Nominal) -> Self {
+        // Every pixel of a sweep has the same eps: its sines are kept per thread.
+        type EpsSinCos = (f64, (f64, f64), (f64, f64));
+        thread_local!(static EPS_SIN_COS: std::cell::Cell<EpsSinCos> = const { std::cell::Cell::new((f64::NAN, (0.0, 1.0), (0.0, 1.0))) });
+        let (eps, plus, minus) = EPS_SIN_COS.with(|cache| {
+            let cached = cache.get();
+            if cached.0 == n.eps {
+                return cached;
+            }
+            let fresh = (n.eps, n.eps.sin_cos(), (-n.eps).sin_cos());
+            cache.set(fresh);
+            fresh
+        });
         Trig {
-            eps: n.eps,
-            plus: n.eps.sin_cos(),
-            minus: (-n.eps).sin_cos(),
+            eps,
+            plus,
+            minus,
             solves: std::cell::Cell::new(0),
             corners: std::cell::RefCell::new(Default::default()),
         }
@@ -151,10 +167,8 @@ struct Config {
 /// The sample at `offsets` (the corners of the whole box are solved once per pixel).
 fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAssemblyMode> {
     let corner = trig.corner(&offsets);
-    if let Some(k) = corner {
-        if let Some(c) = trig.corners.borrow()[k] {
-            return Ok(c);
-        }
+    if let Some(c) = corner.and_then(|k| trig.corners.borrow()[k]) {
+        return Ok(c);
     }
     let c = if offsets == [0.0; 3] { measures(n, offsets, &n.v0).0 } else { measures(n, offsets, &solve_axes(n, trig, &trig.axes(n, &offsets))?).0 };
     if let Some(k) = corner {
@@ -557,6 +571,11 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
     }
     let xc_mm = mm.map(|m| xc.dot(&m));
     let free_bits = (0..3).filter(|&j| r[j] > 0.0).fold(0usize, |bits, j| bits | 1 << j);
+    // The error of the model's derivative along each axis, and the margin it must clear.
+    let need: [f64; 3] = std::array::from_fn(|j| {
+        let de = variation(&e.hd, &r, j);
+        x_max * de + rem * (mm_norm[j] + de) + MARGIN * mm_norm[j] * x_max
+    });
     let monotone_at = |sv: [f64; 3], lambda: f64| {
         (0..3).filter(|&j| r[j] > 0.0).all(|j| {
             let sj = sv[j];
@@ -565,9 +584,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
                 let ck = sv[k] * sj * gram[k][j];
                 xi += r[k] * if ck >= 0.0 { (1.0 - lambda) * ck } else { ck };
             }
-            let de = variation(&e.hd, &r, j);
-            let err = x_max * de + rem * (mm_norm[j] + de);
-            xi - err > MARGIN * mm_norm[j] * x_max
+            xi > need[j]
         })
     };
     // Whether the linear model plus the remainder stays below `value` on the boxes whose
@@ -708,10 +725,10 @@ fn search(
 ) -> Result<Search, LeftAssemblyMode> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
     // Most pixels are settled exactly on the whole box: no queue for them.
-    if let Some(Ok(s)) = root.map(|e| step(e, &full)) {
-        if s.exact {
-            return Ok(Search { lower: s.lower, at: s.at, upper: s.lower, converged: true });
-        }
+    if let Some(Ok(s)) = root.map(|e| step(e, &full))
+        && s.exact
+    {
+        return Ok(Search { lower: s.lower, at: s.at, upper: s.lower, converged: true });
     }
     let mut best = Search { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false };
     let mut open = BinaryHeap::new();
@@ -891,5 +908,140 @@ impl Certified {
             evaluations: trig.solves.get(),
             certified: Some(a.converged && beta_converged),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The enclosures against finite differences of the DK itself: every bound must hold at
+    //! every point of its region, and the fine bounds must stay close to the truth.
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::sweep::{Raster, nominal_at};
+    use crate::tilt_torsion::TiltTorsion;
+
+    /// `P d1` and `tau` at joint offsets `d`, from the DK.
+    fn at(n: &Nominal, trig: &Trig, d: [f64; 3]) -> (Vector3<f64>, f64) {
+        let c = solve(n, trig, d).expect("a regular pose");
+        (c.d1 - n.d0 * n.d0.dot(&c.d1), c.s.tau())
+    }
+
+    fn shifted(d: [f64; 3], j: usize, x: f64) -> [f64; 3] {
+        let mut d = d;
+        d[j] += x;
+        d
+    }
+
+    /// Central second differences of `P d1` and `tau` at `d`, step `h`.
+    fn second_differences(n: &Nominal, trig: &Trig, d: [f64; 3], h: f64) -> ([[Vector3<f64>; 3]; 3], [[f64; 3]; 3]) {
+        let mut hd = [[Vector3::zeros(); 3]; 3];
+        let mut ht = [[0.0; 3]; 3];
+        for j in 0..3 {
+            for k in 0..3 {
+                let corner = |sj: f64, sk: f64| at(n, trig, shifted(shifted(d, j, sj * h), k, sk * h));
+                let ((a, ta), (b, tb), (c, tc), (e, te)) = (corner(1.0, 1.0), corner(1.0, -1.0), corner(-1.0, 1.0), corner(-1.0, -1.0));
+                hd[j][k] = (a - b - c + e) / (4.0 * h * h);
+                ht[j][k] = (ta - tb - tc + te) / (4.0 * h * h);
+            }
+        }
+        (hd, ht)
+    }
+
+    /// Nominal poses of two slices, the second crossed by the C- singularity curves.
+    fn nominals() -> Vec<Nominal> {
+        let raster = Raster { pixels: 15, theta_max: 90f64.to_radians() };
+        let eps = 0.01f64.to_radians();
+        [0.0, 120.0f64]
+            .iter()
+            .flat_map(|s| (0..raster.len()).filter_map(move |i| raster.phi_theta_at(i).map(|(p, t)| TiltTorsion::new(p, t, s.to_radians()))))
+            .filter_map(|tt| nominal_at(tt, eps, WorkingMode::HOME))
+            .collect()
+    }
+
+    #[test]
+    fn second_derivative_bounds_hold_on_their_regions() {
+        let mut checked = 0;
+        let mut rng_state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            rng_state ^= rng_state << 13;
+            rng_state ^= rng_state >> 7;
+            rng_state ^= rng_state << 17;
+            (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for n in nominals() {
+            let trig = Trig::new(&n);
+            let eps = n.eps;
+            // The whole box and one of its octants.
+            for region in [Region { c: [0.0; 3], r: [eps; 3] }, Region { c: [eps / 2.0, -eps / 2.0, eps / 2.0], r: [eps / 2.0; 3] }] {
+                for fine in [false, true] {
+                    let Ok(e) = enclose(&n, &trig, &region, fine) else { continue };
+                    let h = 1e-3 * eps;
+                    for _ in 0..3 {
+                        let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * (region.r[j] - h));
+                        let (hd, ht) = second_differences(&n, &trig, d, h);
+                        for j in 0..3 {
+                            for k in 0..3 {
+                                let (fd, bound) = (hd[j][k].norm(), e.hd[j][k]);
+                                assert!(fd <= bound * (1.0 + 1e-4) + 1e-6, "fine {fine}: |P d1_{j}{k}| = {fd:e} above {bound:e}");
+                                let (fd, bound) = (ht[j][k].abs(), e.ht[j][k]);
+                                assert!(fd <= bound * (1.0 + 1e-4) + 1e-6, "fine {fine}: |tau_{j}{k}| = {fd:e} above {bound:e}");
+                            }
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 600, "only {checked} points checked");
+    }
+
+    #[test]
+    fn fine_bounds_are_far_closer_to_the_second_derivatives_than_norm_bounds() {
+        // Excess of a bound over the second derivative at the center, relative to the
+        // largest second derivative, over the poses of two slices (medians; measured 0.33 and
+        // 0.65 for the fine bounds of d1 and tau, 12 and 24 for the crude ones).
+        let excess = |bound: &[[f64; 3]; 3], truth: &[[f64; 3]; 3]| {
+            let scale = truth.iter().flatten().fold(0.0, |m: f64, x| m.max(*x));
+            (0..9).map(|i| bound[i / 3][i % 3] - truth[i / 3][i % 3]).fold(0.0, f64::max) / scale
+        };
+        let (mut fine_excess, mut ratio) = (vec![], vec![]);
+        for n in &nominals() {
+            let trig = Trig::new(n);
+            let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+            let (Ok(fine), Ok(crude)) = (enclose(n, &trig, &full, true), enclose(n, &trig, &full, false)) else { continue };
+            let (hd, ht) = second_differences(n, &trig, [0.0; 3], 1e-3 * n.eps);
+            let hd = hd.map(|row| row.map(|h| h.norm()));
+            let ht = ht.map(|row| row.map(f64::abs));
+            let fine = excess(&fine.hd, &hd).max(excess(&fine.ht, &ht));
+            fine_excess.push(fine);
+            ratio.push(excess(&crude.hd, &hd).min(excess(&crude.ht, &ht)) / fine);
+        }
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        assert!(fine_excess.len() > 300, "only {} poses enclosed", fine_excess.len());
+        let (fine, ratio) = (median(&mut fine_excess), median(&mut ratio));
+        assert!(fine <= 1.0, "median excess of the fine bounds {fine}");
+        assert!(ratio >= 10.0, "median ratio of crude to fine excess {ratio}");
+    }
+
+    #[test]
+    fn first_derivatives_match_finite_differences() {
+        for n in nominals().iter().step_by(7) {
+            let trig = Trig::new(n);
+            let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+            let Ok(e) = enclose(n, &trig, &full, false) else { continue };
+            let h = 1e-3 * n.eps;
+            for j in 0..3 {
+                let ((dp, tp), (dm, tm)) = (at(n, &trig, shifted([0.0; 3], j, h)), at(n, &trig, shifted([0.0; 3], j, -h)));
+                let grad = (tp - tm) / (2.0 * h);
+                assert!((grad - e.grad_tau[j]).abs() <= 1e-6 * (1.0 + grad.abs()), "d tau / d delta_{j}: {grad:e} vs {:e}", e.grad_tau[j]);
+                // d (P d1) / d delta_j = P (omega_j x d0) at the nominal.
+                let fd = (dp - dm) / (2.0 * h);
+                let model = e.omega[j].cross(&n.d0);
+                assert!((fd - model).norm() <= 1e-6 * (1.0 + fd.norm()), "d d1 / d delta_{j}");
+            }
+        }
     }
 }
