@@ -239,20 +239,22 @@ impl Region {
         self.r.iter().map(|x| x * x).sum::<f64>().sqrt()
     }
 
-    /// Halves along every free axis.
-    fn split(&self) -> Vec<Region> {
-        let free: Vec<usize> = (0..3).filter(|&j| self.r[j] > 0.0).collect();
-        (0..1usize << free.len())
-            .map(|bits| {
-                let mut child = *self;
-                for (b, &j) in free.iter().enumerate() {
-                    let s = if bits >> b & 1 == 1 { 1.0 } else { -1.0 };
-                    child.r[j] = self.r[j] / 2.0;
-                    child.c[j] = self.c[j] + s * child.r[j];
+    /// Halves along every free axis: `2^free` children.
+    fn split(&self) -> impl Iterator<Item = Region> + use<> {
+        let parent = *self;
+        let free: u32 = (0..3).map(|j| ((parent.r[j] > 0.0) as u32) << j).sum();
+        // Children are numbered by their sign bits on the free axes only.
+        (0..8u32).filter(move |bits| bits & !free == 0).map(move |bits| {
+            let mut child = parent;
+            for j in 0..3 {
+                if free >> j & 1 == 1 {
+                    let s = if bits >> j & 1 == 1 { 1.0 } else { -1.0 };
+                    child.r[j] = parent.r[j] / 2.0;
+                    child.c[j] = parent.c[j] + s * child.r[j];
                 }
-                child
-            })
-            .collect()
+            }
+            child
+        })
     }
 }
 
@@ -263,7 +265,9 @@ struct Enclosure {
     omega: [Vector3<f64>; 3],
     /// `d tau / d delta_j` at the center.
     grad_tau: [f64; 3],
-    /// Bounds on the region of `|P d^2 d1 / d delta_j d delta_k|` and `|d^2 tau / d delta_j d delta_k|`.
+    /// Bounds on the region of `|P d^2 d1 / d delta_j d delta_k|` and `|d^2 tau / d delta_j d delta_k|`
+    /// (left at zero for the fine bounds of a pair with a fixed axis: every bound multiplies
+    /// them by its zero width).
     hd: [[f64; 3]; 3],
     ht: [[f64; 3]; 3],
 }
@@ -388,6 +392,10 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region, fine: bool) -> Result<Encl
     let d0 = n.d0;
     for j in 0..3 {
         for k in j..3 {
+            // A pair with a fixed axis enters every bound multiplied by its zero width.
+            if r[j] == 0.0 || r[k] == 0.0 {
+                continue;
+            }
             let mut y = Vector3::from_fn(|i, _| wo[i][k] * vo[i][j]);
             y[j] += po[j][k];
             y[k] += po[k][j];
@@ -761,12 +769,12 @@ fn search(
                     if s.reduced != top.region {
                         open.push(Open { upper, region: s.reduced });
                     } else {
-                        open.extend(top.region.split().into_iter().map(|region| Open { upper, region }));
+                        open.extend(top.region.split().map(|region| Open { upper, region }));
                     }
                 }
             }
             // Too close to a singularity to be bounded at this size: split, keeping the bound.
-            Err(_) => open.extend(top.region.split().into_iter().map(|region| Open { upper: top.upper, region })),
+            Err(_) => open.extend(top.region.split().map(|region| Open { upper: top.upper, region })),
         }
     }
     if let Some(t) = open.peek() {
