@@ -745,7 +745,7 @@ fn search(
     let done = |upper: f64, lower: f64| to_rad(upper) <= to_rad(lower.max(floor)) * (1.0 + tol);
     while let Some(top) = open.pop() {
         // A search that has not brought its bound within a factor STALL of what it attained
-        // after a quarter of its budget is next to a singularity: the rest would be spent
+        // after a sixteenth of its budget is next to a singularity: the rest would be spent
         // in vain, so it stops there.
         let stalled = analysed == budget / 16 && !(to_rad(top.upper) <= STALL * to_rad(best.lower.max(floor)));
         if done(top.upper, best.lower) || analysed >= budget || stalled {
