@@ -42,6 +42,7 @@ use crate::agile_eye::base_axis;
 use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
+use std::f64::consts::FRAC_PI_2;
 
 const SQRT3: f64 = 1.732_050_807_568_877_2;
 /// Relative margin required of every floating-point inequality of a certificate.
@@ -545,8 +546,9 @@ const fn vertices(sets: [u8; 3]) -> u64 {
     mask
 }
 
-/// `sin alpha` on a region.
-fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Result<Step, LeftAssemblyMode> {
+/// `sin alpha` on a region; where its bound is at most `prune` (the region cannot hold a
+/// maximum the search still needs) only that bound is returned.
+fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, prune: f64) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
     let project = |x: Vector3<f64>| x - d0 * d0.dot(&x);
     let xc = project(e.center.d1);
@@ -564,6 +566,9 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
         }
     }
     let best = best2.sqrt();
+    if best + rem <= prune {
+        return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region });
+    }
     let at = region.vertex(best_s);
     let vc = sample(n, trig, at)?;
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
@@ -663,11 +668,14 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region) -> Resul
 }
 
 /// `sign * tau` on a region (its maximum for `sign = 1`, minus its minimum for `-1`).
-fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f64) -> Result<Step, LeftAssemblyMode> {
+fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f64, prune: f64) -> Result<Step, LeftAssemblyMode> {
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
     let upper = sign * cc.s.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + remainder(&e.ht, &r);
+    if upper <= prune {
+        return Ok(Step { upper, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region });
+    }
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
     for (j, g) in grad.iter().enumerate() {
@@ -727,13 +735,14 @@ fn search(
     budget: usize,
     tol: f64,
     floor: f64,
-    step: impl Fn(&Enclosure, &Region) -> Result<Step, LeftAssemblyMode>,
+    step: impl Fn(&Enclosure, &Region, f64) -> Result<Step, LeftAssemblyMode>,
     value: impl Fn(&Sample) -> f64,
     to_rad: impl Fn(f64) -> f64,
+    from_rad: impl Fn(f64) -> f64,
 ) -> Result<Search, LeftAssemblyMode> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
     // Most pixels are settled exactly on the whole box: no queue for them.
-    if let Some(Ok(s)) = root.map(|e| step(e, &full))
+    if let Some(Ok(s)) = root.map(|e| step(e, &full, f64::NEG_INFINITY))
         && s.exact
     {
         return Ok(Search { lower: s.lower, at: s.at, upper: s.lower, converged: true });
@@ -753,10 +762,21 @@ fn search(
             break;
         }
         analysed += 1;
+        // A region whose bound is within tol of what is attained needs no more than its bound.
+        // (Slightly inside, so that rounding through to_rad cannot undo `done` for it.)
+        let attained = best.lower.max(floor);
+        let prune = if attained.is_finite() && attained > 0.0 { from_rad(to_rad(attained) * (1.0 + tol)) * (1.0 - MARGIN) } else { f64::NEG_INFINITY };
+        let analyse = |e: &Enclosure| step(e, &top.region, prune);
         let result = match (analysed, root) {
-            (1, Some(e)) => step(e, &top.region),
+            (1, Some(e)) => analyse(e),
             (1, None) => Err(LeftAssemblyMode),
-            _ => enclose(n, trig, &top.region, true).and_then(|e| step(&e, &top.region)),
+            // Norm bounds first: they settle a region, or show it cannot hold the maximum,
+            // at less than half the cost of the finer ones.
+            _ => match enclose(n, trig, &top.region, false).and_then(|e| analyse(&e)) {
+                Ok(s) if s.exact || done(s.upper.min(top.upper), best.lower.max(s.lower)) => Ok(s),
+                Ok(_) => enclose(n, trig, &top.region, true).and_then(|e| analyse(&e)),
+                Err(e) => Err(e),
+            },
         };
         match result {
             Ok(s) => {
@@ -766,7 +786,10 @@ fn search(
                 }
                 if !s.exact {
                     let upper = s.upper.min(top.upper);
-                    if s.reduced != top.region {
+                    if done(upper, best.lower) {
+                        // Kept whole: its bound stays part of the answer.
+                        open.push(Open { upper, region: top.region });
+                    } else if s.reduced != top.region {
                         open.push(Open { upper, region: s.reduced });
                     } else {
                         open.extend(top.region.split().map(|region| Open { upper, region }));
@@ -837,8 +860,8 @@ pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
     let trig = Trig::new(n);
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
     let e = enclose(n, &trig, &full, true).ok()?;
-    let a = alpha_step(n, &trig, &e, &full).ok()?.exact;
-    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s).is_ok_and(|t| t.exact));
+    let a = alpha_step(n, &trig, &e, &full, f64::NEG_INFINITY).ok()?.exact;
+    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s, f64::NEG_INFINITY).is_ok_and(|t| t.exact));
     Some((a, b))
 }
 
@@ -870,9 +893,10 @@ impl Maximizer for Certified {
 /// maximum is proven at a vertex.
 fn settle(n: &Nominal, trig: &Trig, e: &Enclosure) -> Option<PixelMax> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-    let a = alpha_step(n, trig, e, &full).ok().filter(|s| s.exact)?;
-    let plus = twist_step(n, trig, e, &full, 1.0).ok().filter(|s| s.exact)?;
-    let minus = twist_step(n, trig, e, &full, -1.0).ok().filter(|s| s.exact)?;
+    let none = f64::NEG_INFINITY;
+    let a = alpha_step(n, trig, e, &full, none).ok().filter(|s| s.exact)?;
+    let plus = twist_step(n, trig, e, &full, 1.0, none).ok().filter(|s| s.exact)?;
+    let minus = twist_step(n, trig, e, &full, -1.0, none).ok().filter(|s| s.exact)?;
     let beta = if minus.lower > plus.lower { minus } else { plus };
     let alpha = sample(n, trig, a.at).ok()?.alpha();
     Some(PixelMax {
@@ -895,12 +919,12 @@ impl Certified {
         // uphill, so that it is never below any sample of the box near it (the grid's, say).
         let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, trig, s, value) } else { s };
         let sin_alpha = |c: &Sample| c.sin_alpha;
-        let a = search(n, trig, root, budget, tol, f64::NEG_INFINITY, |e, r| alpha_step(n, trig, e, r), sin_alpha, asin)?;
+        let a = search(n, trig, root, budget, tol, f64::NEG_INFINITY, |e, r, p| alpha_step(n, trig, e, r, p), sin_alpha, asin, |x: f64| x.min(FRAC_PI_2).sin())?;
         let a = polish(a, &sin_alpha);
         let budget = budget_after(&a);
         let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
             let value = move |c: &Sample| sign * c.tau();
-            let s = search(n, trig, root, budget, tol, floor, |e, r| twist_step(n, trig, e, r, sign), value, |x| x)?;
+            let s = search(n, trig, root, budget, tol, floor, |e, r, p| twist_step(n, trig, e, r, sign, p), value, |x| x, |x| x)?;
             Ok(polish(s, &value))
         };
         let plus = twist(1.0, f64::NEG_INFINITY, budget)?;
