@@ -271,6 +271,7 @@ struct Enclosure {
     /// them by its zero width).
     hd: [[f64; 3]; 3],
     ht: [[f64; 3]; 3],
+    base: Base,
 }
 
 /// The enclosure of a region; `Err` where it fails (too close to a singularity at this size)
@@ -290,7 +291,7 @@ struct Enclosure {
 /// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
 /// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
 /// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
-fn enclose(n: &Nominal, trig: &Trig, region: &Region, fine: bool) -> Result<Enclosure, LeftAssemblyMode> {
+fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
     let cc = solve(n, trig, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
@@ -353,29 +354,29 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region, fine: bool) -> Result<Encl
     let grad_tau = std::array::from_fn(|j| 2.0 * (w_c * tj[j] - t_c * wj[j]) / q);
     let wj_sup: [f64; 3] = std::array::from_fn(|j| wj[j].abs() + om_sup[j] * rho_s + s_sup * rho_om);
     let tj_sup: [f64; 3] = std::array::from_fn(|j| tj[j].abs() + om_sup[j] * rho_u + u_sup * rho_om);
+    let base = Base { inv, a0, r, rot, rho_inv, rho_om, om_sup, rho_y, s_c, u_c, rho_s, rho_u, s_sup, u_sup, w_c, t_c, rho_w, rho_t, n_min, w_sup, t_sup, wj_sup, tj_sup };
     let mut hd = [[0.0; 3]; 3];
     let mut ht = [[0.0; 3]; 3];
-    // tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2].
-    let ht_of = |j: usize, k: usize, wjk_sup: f64, tjk_sup: f64| {
-        let num = wj_sup[k] * tj_sup[j] + w_sup * tjk_sup + tj_sup[k] * wj_sup[j] + t_sup * wjk_sup;
-        let cross_term = (w_sup * tj_sup[j] + t_sup * wj_sup[j]) * 2.0 * (w_sup * wj_sup[k] + t_sup * tj_sup[k]);
-        2.0 * (num / n_min + cross_term / (n_min * n_min)) * (1.0 + MARGIN)
-    };
-    if !fine {
-        // Norm bounds only: |d_k omega_j| <= a (|omega_k| + (1 + sqrt3 |omega_k|) |omega_j|)
-        // (from the formula of y_jk), and the same products with every factor at its sup.
-        for j in 0..3 {
-            for k in j..3 {
-                let (oj, ok) = (om_sup[j], om_sup[k]);
-                let dw_sup = a * (ok + (1.0 + SQRT3 * ok) * oj).min(oj + (1.0 + SQRT3 * oj) * ok);
-                hd[j][k] = (dw_sup + oj * ok) * (1.0 + MARGIN);
-                hd[k][j] = hd[j][k];
-                ht[j][k] = ht_of(j, k, dw_sup * s_sup + 4.0 * oj * ok, dw_sup * u_sup + oj * ok * (1.0 + t_sup));
-                ht[k][j] = ht[j][k];
-            }
+    // Norm bounds only: |d_k omega_j| <= a (|omega_k| + (1 + sqrt3 |omega_k|) |omega_j|)
+    // (from the formula of y_jk), and the same products with every factor at its sup.
+    for j in 0..3 {
+        for k in j..3 {
+            let (oj, ok) = (om_sup[j], om_sup[k]);
+            let dw_sup = a * (ok + (1.0 + SQRT3 * ok) * oj).min(oj + (1.0 + SQRT3 * oj) * ok);
+            hd[j][k] = (dw_sup + oj * ok) * (1.0 + MARGIN);
+            hd[k][j] = hd[j][k];
+            ht[j][k] = base.ht_of(j, k, dw_sup * s_sup + 4.0 * oj * ok, dw_sup * u_sup + oj * ok * (1.0 + t_sup));
+            ht[k][j] = ht[j][k];
         }
-        return Ok(Enclosure { center: cc, omega, grad_tau, hd, ht });
     }
+    Ok(Enclosure { center: cc, omega, grad_tau, hd, ht, base })
+}
+
+/// Replaces the norm bounds of an enclosure by the finer ones (see [`enclose`]).
+fn refine(n: &Nominal, e: &mut Enclosure) {
+    let Base { inv, a0, r, rot, rho_inv, rho_om, om_sup, rho_y, s_c, u_c, rho_s, rho_u, s_sup, u_sup, w_c, t_c, rho_w, rho_t, t_sup, .. } = e.base;
+    let (cc, omega) = (&e.center, e.omega);
+    let (mut hd, mut ht) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
     // Dot products of w_i, v_i, p_i = v_i x (u_i x w_i), v0_i and g_i with omega_k.
     let (mut wo, mut vo, mut po, mut v0o, mut go) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
     for i in 0..3 {
@@ -424,11 +425,51 @@ fn enclose(n: &Nominal, trig: &Trig, region: &Region, fine: bool) -> Result<Encl
             let tjk_sup = tjk.abs() + dw_sup * rho_u + u_sup * rho_dw + rho_quad + oj * ok * rho_t + t_sup * rho_oo;
             hd[j][k] = (ph.norm() + rho_h) * (1.0 + MARGIN);
             hd[k][j] = hd[j][k];
-            ht[j][k] = ht_of(j, k, wjk_sup, tjk_sup);
+            ht[j][k] = e.base.ht_of(j, k, wjk_sup, tjk_sup);
             ht[k][j] = ht[j][k];
         }
     }
-    Ok(Enclosure { center: cc, omega, grad_tau, hd, ht })
+    e.hd = hd;
+    e.ht = ht;
+}
+
+/// What [`refine`] needs of an enclosure: the center's inverse of `A` and the balls.
+#[derive(Clone, Copy, Debug)]
+struct Base {
+    inv: Matrix3<f64>,
+    a0: f64,
+    r: [f64; 3],
+    rot: f64,
+    rho_inv: f64,
+    rho_om: f64,
+    om_sup: [f64; 3],
+    rho_y: f64,
+    s_c: Vector3<f64>,
+    u_c: Vector3<f64>,
+    rho_s: f64,
+    rho_u: f64,
+    s_sup: f64,
+    u_sup: f64,
+    w_c: f64,
+    t_c: f64,
+    rho_w: f64,
+    rho_t: f64,
+    n_min: f64,
+    w_sup: f64,
+    t_sup: f64,
+    wj_sup: [f64; 3],
+    tj_sup: [f64; 3],
+}
+
+impl Base {
+    /// `|tau_jk|` from bounds of `|W_jk|` and `|T_jk|`:
+    /// `tau_jk = 2 [(W_k T_j + W T_jk - T_k W_j - T W_jk) / N - (W T_j - T W_j) N_k / N^2]`.
+    fn ht_of(&self, j: usize, k: usize, wjk_sup: f64, tjk_sup: f64) -> f64 {
+        let (wj, tj, w, t, nm) = (&self.wj_sup, &self.tj_sup, self.w_sup, self.t_sup, self.n_min);
+        let num = wj[k] * tj[j] + w * tjk_sup + tj[k] * wj[j] + t * wjk_sup;
+        let cross_term = (w * tj[j] + t * wj[j]) * 2.0 * (w * wj[k] + t * tj[k]);
+        2.0 * (num / nm + cross_term / (nm * nm)) * (1.0 + MARGIN)
+    }
 }
 
 /// An upper bound of the spectral norm: `min(|m|_F, sqrt(|m|_1 |m|_inf))`.
@@ -772,11 +813,13 @@ fn search(
             (1, None) => Err(LeftAssemblyMode),
             // Norm bounds first: they settle a region, or show it cannot hold the maximum,
             // at less than half the cost of the finer ones.
-            _ => match enclose(n, trig, &top.region, false).and_then(|e| analyse(&e)) {
-                Ok(s) if s.exact || done(s.upper.min(top.upper), best.lower.max(s.lower)) => Ok(s),
-                Ok(_) => enclose(n, trig, &top.region, true).and_then(|e| analyse(&e)),
-                Err(e) => Err(e),
-            },
+            _ => enclose(n, trig, &top.region).and_then(|mut e| match analyse(&e)? {
+                s if s.exact || done(s.upper.min(top.upper), best.lower.max(s.lower)) => Ok(s),
+                _ => {
+                    refine(n, &mut e);
+                    analyse(&e)
+                }
+            }),
         };
         match result {
             Ok(s) => {
@@ -859,7 +902,8 @@ fn location(offsets: &[f64; 3], eps: f64) -> BoxLocation {
 pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
     let trig = Trig::new(n);
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-    let e = enclose(n, &trig, &full, true).ok()?;
+    let mut e = enclose(n, &trig, &full).ok()?;
+    refine(n, &mut e);
     let a = alpha_step(n, &trig, &e, &full, f64::NEG_INFINITY).ok()?.exact;
     let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s, f64::NEG_INFINITY).is_ok_and(|t| t.exact));
     Some((a, b))
@@ -875,17 +919,17 @@ impl Maximizer for Certified {
         let full = Region { c: [0.0; 3], r: [n.eps; 3] };
         // Most pixels are settled on the whole box with norm bounds; most others with the
         // finer bounds; the rest are searched.
-        let Ok(crude) = enclose(n, &trig, &full, false) else {
+        let Ok(mut root) = enclose(n, &trig, &full) else {
             return self.search_pixel(n, &trig, None);
         };
-        if let Some(pixel) = settle(n, &trig, &crude) {
+        if let Some(pixel) = settle(n, &trig, &root) {
             return Ok(pixel);
         }
-        let root = enclose(n, &trig, &full, true).ok();
-        if let Some(pixel) = root.as_ref().and_then(|e| settle(n, &trig, e)) {
+        refine(n, &mut root);
+        if let Some(pixel) = settle(n, &trig, &root) {
             return Ok(pixel);
         }
-        self.search_pixel(n, &trig, root.as_ref())
+        self.search_pixel(n, &trig, Some(&root))
     }
 }
 
@@ -1006,7 +1050,10 @@ mod tests {
             // The whole box and one of its octants.
             for region in [Region { c: [0.0; 3], r: [eps; 3] }, Region { c: [eps / 2.0, -eps / 2.0, eps / 2.0], r: [eps / 2.0; 3] }] {
                 for fine in [false, true] {
-                    let Ok(e) = enclose(&n, &trig, &region, fine) else { continue };
+                    let Ok(mut e) = enclose(&n, &trig, &region) else { continue };
+                    if fine {
+                        refine(&n, &mut e);
+                    }
                     let h = 1e-3 * eps;
                     for _ in 0..3 {
                         let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * (region.r[j] - h));
@@ -1040,7 +1087,9 @@ mod tests {
         for n in &nominals() {
             let trig = Trig::new(n);
             let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-            let (Ok(fine), Ok(crude)) = (enclose(n, &trig, &full, true), enclose(n, &trig, &full, false)) else { continue };
+            let Ok(crude) = enclose(n, &trig, &full) else { continue };
+            let mut fine = enclose(n, &trig, &full).expect("as the crude one");
+            refine(n, &mut fine);
             let (hd, ht) = second_differences(n, &trig, [0.0; 3], 1e-3 * n.eps);
             let hd = hd.map(|row| row.map(|h| h.norm()));
             let ht = ht.map(|row| row.map(f64::abs));
@@ -1063,7 +1112,7 @@ mod tests {
         for n in nominals().iter().step_by(7) {
             let trig = Trig::new(n);
             let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-            let Ok(e) = enclose(n, &trig, &full, false) else { continue };
+            let Ok(e) = enclose(n, &trig, &full) else { continue };
             let h = 1e-3 * n.eps;
             for j in 0..3 {
                 let ((dp, tp), (dm, tm)) = (at(n, &trig, shifted([0.0; 3], j, h)), at(n, &trig, shifted([0.0; 3], j, -h)));
