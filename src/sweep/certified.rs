@@ -18,9 +18,10 @@
 //!    region: `Hd_jk`, `Ht_jk` (see [`enclose`]). Their centers are exact and their radii
 //!    first order in `|r|`: over the poses of two test slices their excess over the true
 //!    second derivatives is, at the median, a third (`d1`) and two thirds (`tau`) of the largest
-//!    one, against 12 and 24 times it for norm bounds alone (`|omega_j|`, `|A^-1|`), which are
-//!    tried first on the whole box as they cost less than half as much (1.7k against 3.7k
-//!    instructions per enclosure, counted with callgrind).
+//!    one, against 12 and 24 times it for norm bounds alone (`|omega_j|`, `|A^-1|`). Those
+//!    are tried first on every region ([`enclose`]) and refined only where they settle nothing
+//!    ([`refine`]): they cost 1.7k instructions per enclosure, the refinement 2k more
+//!    (counted with callgrind).
 //! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
 //!    `tau` equal their first-order Taylor models up to `sum_jk Hd_jk r_j r_k / 2` (resp.
 //!    `Ht`); the model's maximum over the region is at a vertex, which gives the upper bound.
@@ -32,7 +33,11 @@
 //!    the opposite one, which ties to first order) on which `|P d1|` is monotone along every
 //!    axis, and boxes covering the rest of the region all below the vertex value, give the same.
 //! 4. **Branch and bound.** Otherwise the region is bisected along its free axes, best upper
-//!    bound first, until `upper - lower <= tol * lower` or the budget runs out.
+//!    bound first, until `upper - lower <= tol * lower` or the budget runs out. A region whose
+//!    bound is already within `tol` of the value attained elsewhere keeps that bound, with no
+//!    sample and no exactness test; a search still at three times its attained value after
+//!    a sixteenth of its budget gives up (next to a singularity the rest would be spent in
+//!    vain).
 //!
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
