@@ -15,12 +15,12 @@
 //!    `omega_j = J e_j` of the region in a ball around its value at `c`; the exact formulas of
 //!    the second derivatives of the camera axis `d1` and of the twist angle `tau`
 //!    (`beta = |tau|`), evaluated in ball arithmetic, bound them per pair of joints on the
-//!    region: `Hd_jk`, `Ht_jk` (see [`enclose`]). Their centers are exact and their radii
+//!    region: `Hd_jk`, `Ht_jk` (see `enclose`). Their centers are exact and their radii
 //!    first order in `|r|`: over the poses of two test slices their excess over the true
 //!    second derivatives is, at the median, a third (`d1`) and two thirds (`tau`) of the largest
 //!    one, against 12 and 24 times it for norm bounds alone (`|omega_j|`, `|A^-1|`). Those
-//!    are tried first on every region ([`enclose`]) and refined only where they settle nothing
-//!    ([`refine`]): they cost 1.7k instructions per enclosure, the refinement 2k more
+//!    are tried first on every region (`enclose`) and refined only where they settle nothing
+//!    (`refine`): they cost 1.7k instructions per enclosure, the refinement 2k more
 //!    (counted with callgrind).
 //! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
 //!    `tau` equal their first-order Taylor models up to `sum_jk Hd_jk r_j r_k / 2` (resp.
