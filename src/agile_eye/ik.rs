@@ -2,7 +2,7 @@
 
 use super::{Joints, WorkingMode, base_axis, joint_from_intermediate_axis, platform_axes};
 use crate::error::KinematicsError;
-use nalgebra::Rotation3;
+use nalgebra::{Rotation3, Vector3};
 
 /// Below this `|u_i x v_i|` leg `i` is taken as serially singular: its joint angle is
 /// undefined (any `w_i` normal to `u_i` closes the leg).
@@ -12,7 +12,7 @@ pub const LEG_SINGULAR_SINE: f64 = 1e-12;
 ///
 /// ```
 /// use rotacc::agile_eye::{inverse_kinematics, WorkingMode};
-/// use nalgebra::Rotation3;
+/// use nalgebra::{Rotation3, Vector3};
 /// let q = inverse_kinematics(&Rotation3::identity(), WorkingMode::HOME).unwrap();
 /// assert_eq!(q, [0.0, 0.0, 0.0]);
 /// ```
@@ -20,8 +20,18 @@ pub const LEG_SINGULAR_SINE: f64 = 1e-12;
 /// # Errors
 /// [`KinematicsError::Singular`] where some `|u_i x v_i| < LEG_SINGULAR_SINE`.
 pub fn inverse_kinematics(r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joints, KinematicsError> {
-    let v = platform_axes(r);
-    let mut q = [0.0; 3];
+    let w = intermediate_axes_closing(&platform_axes(r), &mode.signs())?;
+    Ok([0, 1, 2].map(|i| joint_from_intermediate_axis(i, &w[i])))
+}
+
+/// The intermediate axes that close the legs on platform axes `v` in working mode `signs`:
+/// `w_i = eps_i (u_i x v_i) / |u_i x v_i|`.
+///
+/// # Errors
+/// [`KinematicsError::Singular`] where some `|u_i x v_i| < LEG_SINGULAR_SINE`.
+#[inline]
+pub fn intermediate_axes_closing(v: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Result<[Vector3<f64>; 3], KinematicsError> {
+    let mut w = [Vector3::zeros(); 3];
     for i in 0..3 {
         let n = base_axis(i).cross(&v[i]);
         let s = n.norm();
@@ -31,7 +41,7 @@ pub fn inverse_kinematics(r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joint
                 i + 1
             )));
         }
-        q[i] = joint_from_intermediate_axis(i, &(n * (mode.sign(i) / s)));
+        w[i] = n * (signs[i] / s);
     }
-    Ok(q)
+    Ok(w)
 }

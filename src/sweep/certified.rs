@@ -176,46 +176,39 @@ fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAss
     if let Some(c) = corner.and_then(|k| trig.corners.borrow()[k]) {
         return Ok(c);
     }
-    let c = if offsets == [0.0; 3] { measures(n, offsets, &n.v0).0 } else { measures(n, offsets, &solve_axes(n, trig, &trig.axes(n, &offsets))?).0 };
+    let c = solve(n, trig, offsets)?.s;
     if let Some(k) = corner {
         trig.corners.borrow_mut()[k] = Some(c);
     }
     Ok(c)
 }
 
-/// The configuration at `offsets`; at the nominal pose itself its DK is known.
-fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
-    let (w, v) = if offsets == [0.0; 3] {
-        (n.w0, n.v0)
-    } else {
-        let w = trig.axes(n, &offsets);
-        (w, solve_axes(n, trig, &w)?)
-    };
-    let (s, d1) = measures(n, offsets, &v);
-    Ok(Config { s, w, v, d1 })
-}
-
-/// The DK's platform axes for intermediate axes `w`, with the grid's criteria of a valid
-/// sample, so that both methods call the same pixels singular.
+/// The configuration at `offsets`, with the grid's criteria of a valid sample, so that both
+/// methods call the same pixels singular; at the nominal pose itself its DK is known.
 #[inline(always)]
-fn solve_axes(n: &Nominal, trig: &Trig, w: &[Vector3<f64>; 3]) -> Result<[Vector3<f64>; 3], LeftAssemblyMode> {
+fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
+    if offsets == [0.0; 3] {
+        return Ok(measures(n, offsets, n.w0, n.v0));
+    }
+    let w = trig.axes(n, &offsets);
     trig.solves.set(trig.solves.get() + 1);
-    let (v, min_sine) = solve_platform_axes(w, &n.signs).ok_or(LeftAssemblyMode)?;
-    let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
-    if !(qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+    let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
+    let c = measures(n, offsets, w, v);
+    if !(c.s.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
         return Err(LeftAssemblyMode);
     }
-    Ok(v)
+    Ok(c)
 }
 
-/// The measures at platform axes `v`, through the grid's operations, and the camera axis.
+/// The configuration with axes `w`, `v`, and its measures, through the grid's operations.
 #[inline(always)]
-fn measures(n: &Nominal, offsets: [f64; 3], v: &[Vector3<f64>; 3]) -> (Sample, Vector3<f64>) {
+fn measures(n: &Nominal, offsets: [f64; 3], w: [Vector3<f64>; 3], v: [Vector3<f64>; 3]) -> Config {
     let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
     let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
     let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
     let sin2 = n.d0.cross(&d1).norm_squared();
-    (Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t }, d1)
+    let s = Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t };
+    Config { s, w, v, d1 }
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).

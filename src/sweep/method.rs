@@ -2,8 +2,8 @@
 //! piece of the sweep ([`Maximizer`]), with the paper's grid and the box's corners.
 
 use crate::agile_eye::dk::solve_platform_axes;
-use crate::agile_eye::ik::LEG_SINGULAR_SINE;
-use crate::agile_eye::{Joints, base_axis, joint_from_intermediate_axis, platform_axes};
+use crate::agile_eye::ik::intermediate_axes_closing;
+use crate::agile_eye::{base_axis, platform_axes};
 use crate::rotation_error::HalfTangents;
 use nalgebra::{Rotation3, Vector3};
 
@@ -87,23 +87,9 @@ impl Nominal {
         let v0 = platform_axes(r0);
         let d0 = r0 * axis;
         let g = v0.map(|v| d0.cross(&v));
-        let mut w0 = [Vector3::zeros(); 3];
-        let mut uw0 = [Vector3::zeros(); 3];
-        for i in 0..3 {
-            let n = base_axis(i).cross(&v0[i]);
-            let s = n.norm();
-            if !(s >= LEG_SINGULAR_SINE) {
-                return None;
-            }
-            w0[i] = n * (signs[i] / s);
-            uw0[i] = base_axis(i).cross(&w0[i]);
-        }
+        let w0 = intermediate_axes_closing(&v0, &signs).ok()?;
+        let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
         Some(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0 })
-    }
-
-    /// The nominal joint angles, in `(-pi, pi]` (those of [`crate::agile_eye::inverse_kinematics`]).
-    pub fn joints(&self) -> Joints {
-        std::array::from_fn(|i| joint_from_intermediate_axis(i, &self.w0[i]))
     }
 
     /// The intermediate axis of leg `i` with its joint turned from the nominal by an offset
