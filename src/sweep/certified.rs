@@ -72,7 +72,7 @@ impl Default for Certified {
 
 /// Per-pixel state of the search: the count of direct-kinematics solves, and the corners of
 /// the whole box already solved (the measures' searches often ask for the same ones).
-struct Trig {
+struct PixelState {
     eps: f64,
     /// `eps.sin_cos()` and `(-eps).sin_cos()`, as the grid computes them.
     plus: (f64, f64),
@@ -81,7 +81,7 @@ struct Trig {
     corners: std::cell::RefCell<[Option<Sample>; 8]>,
 }
 
-impl Trig {
+impl PixelState {
     fn new(n: &Nominal) -> Self {
         // Every pixel of a sweep has the same eps: its sines are kept per thread.
         type EpsSinCos = (f64, (f64, f64), (f64, f64));
@@ -95,7 +95,7 @@ impl Trig {
             cache.set(fresh);
             fresh
         });
-        Trig {
+        PixelState {
             eps,
             plus,
             minus,
@@ -171,14 +171,14 @@ struct Config {
 }
 
 /// The sample at `offsets` (the corners of the whole box are solved once per pixel).
-fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAssemblyMode> {
-    let corner = trig.corner(&offsets);
-    if let Some(c) = corner.and_then(|k| trig.corners.borrow()[k]) {
+fn sample(n: &Nominal, state: &PixelState, offsets: [f64; 3]) -> Result<Sample, LeftAssemblyMode> {
+    let corner = state.corner(&offsets);
+    if let Some(c) = corner.and_then(|k| state.corners.borrow()[k]) {
         return Ok(c);
     }
-    let c = solve(n, trig, offsets)?.s;
+    let c = solve(n, state, offsets)?.s;
     if let Some(k) = corner {
-        trig.corners.borrow_mut()[k] = Some(c);
+        state.corners.borrow_mut()[k] = Some(c);
     }
     Ok(c)
 }
@@ -186,12 +186,12 @@ fn sample(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Sample, LeftAss
 /// The configuration at `offsets`, with the grid's criteria of a valid sample, so that both
 /// methods call the same pixels singular; at the nominal pose itself its DK is known.
 #[inline(always)]
-fn solve(n: &Nominal, trig: &Trig, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
+fn solve(n: &Nominal, state: &PixelState, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
     if offsets == [0.0; 3] {
         return Ok(measures(n, offsets, n.w0, n.v0));
     }
-    let w = trig.axes(n, &offsets);
-    trig.solves.set(trig.solves.get() + 1);
+    let w = state.axes(n, &offsets);
+    state.solves.set(state.solves.get() + 1);
     let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
     let c = measures(n, offsets, w, v);
     if !(c.s.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
@@ -289,8 +289,8 @@ struct Enclosure {
 /// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
 /// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
 /// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
-fn enclose(n: &Nominal, trig: &Trig, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
-    let cc = solve(n, trig, region.c)?;
+fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
+    let cc = solve(n, state, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
     let b = Vector3::from_fn(|i, _| base_axis(i).cross(&cc.w[i]).dot(&cc.v[i]));
     let inv = a_mat.try_inverse().ok_or(LeftAssemblyMode)?;
@@ -587,7 +587,7 @@ const fn vertices(sets: [u8; 3]) -> u64 {
 
 /// `sin alpha` on a region; where its bound is at most `prune` (the region cannot hold a
 /// maximum the search still needs) only that bound is returned.
-fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, prune: f64) -> Result<Step, LeftAssemblyMode> {
+fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, prune: f64) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
     let project = |x: Vector3<f64>| x - d0 * d0.dot(&x);
     let xc = project(e.center.d1);
@@ -609,7 +609,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, prune: f
         return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region });
     }
     let at = region.vertex(best_s);
-    let vc = sample(n, trig, at)?;
+    let vc = sample(n, state, at)?;
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
     // monotone along every axis, and boxes covering the rest, all below the best vertex value.
@@ -683,7 +683,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, prune: f
             continue;
         }
         if other.is_none() {
-            other = Some(sample(n, trig, region.vertex(opposite))?);
+            other = Some(sample(n, state, region.vertex(opposite))?);
         }
         let o = other.as_ref().expect("just set");
         // Around the nominal the model is odd up to x_c: half the vertices do.
@@ -707,7 +707,7 @@ fn alpha_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, prune: f
 }
 
 /// `sign * tau` on a region (its maximum for `sign = 1`, minus its minimum for `-1`).
-fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f64, prune: f64) -> Result<Step, LeftAssemblyMode> {
+fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, sign: f64, prune: f64) -> Result<Step, LeftAssemblyMode> {
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
@@ -725,7 +725,7 @@ fn twist_step(n: &Nominal, trig: &Trig, e: &Enclosure, region: &Region, sign: f6
     }
     let toward = grad.map(|g| if g >= 0.0 { 1.0 } else { -1.0 });
     let at = reduced.vertex(toward);
-    let value = sign * sample(n, trig, at)?.tau();
+    let value = sign * sample(n, state, at)?.tau();
     let exact = reduced.r == [0.0; 3];
     Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced })
 }
@@ -769,7 +769,7 @@ struct Search {
 #[allow(clippy::too_many_arguments)]
 fn search(
     n: &Nominal,
-    trig: &Trig,
+    state: &PixelState,
     root: Option<&Enclosure>,
     budget: usize,
     tol: f64,
@@ -811,7 +811,7 @@ fn search(
             (1, None) => Err(LeftAssemblyMode),
             // Norm bounds first: they settle a region, or show it cannot hold the maximum,
             // at less than half the cost of the finer ones.
-            _ => enclose(n, trig, &top.region).and_then(|mut e| match analyse(&e)? {
+            _ => enclose(n, state, &top.region).and_then(|mut e| match analyse(&e)? {
                 s if s.exact || done(s.upper.min(top.upper), best.lower.max(s.lower)) => Ok(s),
                 _ => {
                     refine(n, &mut e);
@@ -847,7 +847,7 @@ fn search(
             let upper = t.upper;
             for s in SIGNS {
                 let at = full.vertex(s);
-                let v = value(&sample(n, trig, at)?);
+                let v = value(&sample(n, state, at)?);
                 if v > best.lower {
                     best.lower = v;
                     best.at = at;
@@ -863,7 +863,7 @@ fn search(
 /// Follows `value` uphill from `start` inside the box `[-eps, eps]^3` (pattern search along
 /// the axes, clamped to the faces, halving the step until it is below 1e-7 eps): the
 /// attained lower bound of a search whose maximum was not proven at a vertex.
-fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Sample) -> f64) -> Search {
+fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample) -> f64) -> Search {
     let (mut at, mut best) = (start.at, start.lower);
     let mut h = n.eps / 8.0;
     while h > n.eps * 1e-7 {
@@ -875,7 +875,7 @@ fn ascend(n: &Nominal, trig: &Trig, start: Search, value: impl Fn(&Sample) -> f6
                 if p[j] == at[j] {
                     continue;
                 }
-                if let Ok(c) = sample(n, trig, p) {
+                if let Ok(c) = sample(n, state, p) {
                     let v = value(&c);
                     if v > best {
                         (at, best, moved) = (p, v, true);
@@ -898,12 +898,12 @@ fn location(offsets: &[f64; 3], eps: f64) -> BoxLocation {
 /// Whether the root box's certificates close alpha and beta exactly, without bisection
 /// (`None` where its enclosure fails): for diagnostics and tests.
 pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
-    let trig = Trig::new(n);
+    let state = PixelState::new(n);
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-    let mut e = enclose(n, &trig, &full).ok()?;
+    let mut e = enclose(n, &state, &full).ok()?;
     refine(n, &mut e);
-    let a = alpha_step(n, &trig, &e, &full, f64::NEG_INFINITY).ok()?.exact;
-    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &trig, &e, &full, s, f64::NEG_INFINITY).is_ok_and(|t| t.exact));
+    let a = alpha_step(n, &state, &e, &full, f64::NEG_INFINITY).ok()?.exact;
+    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &state, &e, &full, s, f64::NEG_INFINITY).is_ok_and(|t| t.exact));
     Some((a, b))
 }
 
@@ -913,45 +913,45 @@ impl Maximizer for Certified {
     }
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
-        let trig = Trig::new(n);
+        let state = PixelState::new(n);
         let full = Region { c: [0.0; 3], r: [n.eps; 3] };
         // Most pixels are settled on the whole box with norm bounds; most others with the
         // finer bounds; the rest are searched.
-        let Ok(mut root) = enclose(n, &trig, &full) else {
-            return self.search_pixel(n, &trig, None);
+        let Ok(mut root) = enclose(n, &state, &full) else {
+            return self.search_pixel(n, &state, None);
         };
-        if let Some(pixel) = settle(n, &trig, &root) {
+        if let Some(pixel) = settle(n, &state, &root) {
             return Ok(pixel);
         }
         refine(n, &mut root);
-        if let Some(pixel) = settle(n, &trig, &root) {
+        if let Some(pixel) = settle(n, &state, &root) {
             return Ok(pixel);
         }
-        self.search_pixel(n, &trig, Some(&root))
+        self.search_pixel(n, &state, Some(&root))
     }
 }
 
 /// The pixel settled on the whole box `full` with the enclosure `e`, where every measure's
 /// maximum is proven at a vertex.
-fn settle(n: &Nominal, trig: &Trig, e: &Enclosure) -> Option<PixelMax> {
+fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
     let full = Region { c: [0.0; 3], r: [n.eps; 3] };
     let none = f64::NEG_INFINITY;
-    let a = alpha_step(n, trig, e, &full, none).ok().filter(|s| s.exact)?;
-    let plus = twist_step(n, trig, e, &full, 1.0, none).ok().filter(|s| s.exact)?;
-    let minus = twist_step(n, trig, e, &full, -1.0, none).ok().filter(|s| s.exact)?;
+    let a = alpha_step(n, state, e, &full, none).ok().filter(|s| s.exact)?;
+    let plus = twist_step(n, state, e, &full, 1.0, none).ok().filter(|s| s.exact)?;
+    let minus = twist_step(n, state, e, &full, -1.0, none).ok().filter(|s| s.exact)?;
     let beta = if minus.lower > plus.lower { minus } else { plus };
-    let alpha = sample(n, trig, a.at).ok()?.alpha();
+    let alpha = sample(n, state, a.at).ok()?.alpha();
     Some(PixelMax {
         alpha: Extremum { value: alpha, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha) },
         beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta.lower) },
-        evaluations: trig.solves.get(),
+        evaluations: state.solves.get(),
         certified: Some(true),
     })
 }
 
 impl Certified {
     /// The branch and bound of each measure, from the whole box's enclosure `root`.
-    fn search_pixel(&self, n: &Nominal, trig: &Trig, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
+    fn search_pixel(&self, n: &Nominal, state: &PixelState, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
         // Where the root cannot be enclosed, the budget is spent on one measure only: once
         // that fails the pixel is uncertified, and the others take their corners' values.
         let budget_after = |s: &Search| if s.converged { self.budget } else { 1 };
@@ -959,14 +959,14 @@ impl Certified {
         let (budget, tol) = (self.budget, self.tol);
         // Where the maximum was bounded but not proven at a point, the lower bound is improved
         // uphill, so that it is never below any sample of the box near it (the grid's, say).
-        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, trig, s, value) } else { s };
+        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, state, s, value) } else { s };
         let sin_alpha = |c: &Sample| c.sin_alpha;
-        let a = search(n, trig, root, budget, tol, f64::NEG_INFINITY, |e, r, p| alpha_step(n, trig, e, r, p), sin_alpha, asin, |x: f64| x.min(FRAC_PI_2).sin())?;
+        let a = search(n, state, root, budget, tol, f64::NEG_INFINITY, |e, r, p| alpha_step(n, state, e, r, p), sin_alpha, asin, |x: f64| x.min(FRAC_PI_2).sin())?;
         let a = polish(a, &sin_alpha);
         let budget = budget_after(&a);
         let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
             let value = move |c: &Sample| sign * c.tau();
-            let s = search(n, trig, root, budget, tol, floor, |e, r, p| twist_step(n, trig, e, r, sign, p), value, |x| x, |x| x)?;
+            let s = search(n, state, root, budget, tol, floor, |e, r, p| twist_step(n, state, e, r, sign, p), value, |x| x, |x| x)?;
             Ok(polish(s, &value))
         };
         let plus = twist(1.0, f64::NEG_INFINITY, budget)?;
@@ -974,12 +974,12 @@ impl Certified {
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
-        let alpha_lower = sample(n, trig, a.at)?.alpha();
+        let alpha_lower = sample(n, state, a.at)?.alpha();
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
         Ok(PixelMax {
             alpha: Extremum { value: alpha_lower, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha_upper) },
             beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta_upper) },
-            evaluations: trig.solves.get(),
+            evaluations: state.solves.get(),
             certified: Some(a.converged && beta_converged),
         })
     }
@@ -995,8 +995,8 @@ mod tests {
     use crate::tilt_torsion::TiltTorsion;
 
     /// `P d1` and `tau` at joint offsets `d`, from the DK.
-    fn at(n: &Nominal, trig: &Trig, d: [f64; 3]) -> (Vector3<f64>, f64) {
-        let c = solve(n, trig, d).expect("a regular pose");
+    fn at(n: &Nominal, state: &PixelState, d: [f64; 3]) -> (Vector3<f64>, f64) {
+        let c = solve(n, state, d).expect("a regular pose");
         (c.d1 - n.d0 * n.d0.dot(&c.d1), c.s.tau())
     }
 
@@ -1007,12 +1007,12 @@ mod tests {
     }
 
     /// Central second differences of `P d1` and `tau` at `d`, step `h`.
-    fn second_differences(n: &Nominal, trig: &Trig, d: [f64; 3], h: f64) -> ([[Vector3<f64>; 3]; 3], [[f64; 3]; 3]) {
+    fn second_differences(n: &Nominal, state: &PixelState, d: [f64; 3], h: f64) -> ([[Vector3<f64>; 3]; 3], [[f64; 3]; 3]) {
         let mut hd = [[Vector3::zeros(); 3]; 3];
         let mut ht = [[0.0; 3]; 3];
         for j in 0..3 {
             for k in 0..3 {
-                let corner = |sj: f64, sk: f64| at(n, trig, shifted(shifted(d, j, sj * h), k, sk * h));
+                let corner = |sj: f64, sk: f64| at(n, state, shifted(shifted(d, j, sj * h), k, sk * h));
                 let ((a, ta), (b, tb), (c, tc), (e, te)) = (corner(1.0, 1.0), corner(1.0, -1.0), corner(-1.0, 1.0), corner(-1.0, -1.0));
                 hd[j][k] = (a - b - c + e) / (4.0 * h * h);
                 ht[j][k] = (ta - tb - tc + te) / (4.0 * h * h);
@@ -1043,19 +1043,19 @@ mod tests {
             (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
         };
         for n in nominals() {
-            let trig = Trig::new(&n);
+            let state = PixelState::new(&n);
             let eps = n.eps;
             // The whole box and one of its octants.
             for region in [Region { c: [0.0; 3], r: [eps; 3] }, Region { c: [eps / 2.0, -eps / 2.0, eps / 2.0], r: [eps / 2.0; 3] }] {
                 for fine in [false, true] {
-                    let Ok(mut e) = enclose(&n, &trig, &region) else { continue };
+                    let Ok(mut e) = enclose(&n, &state, &region) else { continue };
                     if fine {
                         refine(&n, &mut e);
                     }
                     let h = 1e-3 * eps;
                     for _ in 0..3 {
                         let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * (region.r[j] - h));
-                        let (hd, ht) = second_differences(&n, &trig, d, h);
+                        let (hd, ht) = second_differences(&n, &state, d, h);
                         for j in 0..3 {
                             for k in 0..3 {
                                 let (fd, bound) = (hd[j][k].norm(), e.hd[j][k]);
@@ -1083,12 +1083,12 @@ mod tests {
         };
         let (mut fine_excess, mut ratio) = (vec![], vec![]);
         for n in &nominals() {
-            let trig = Trig::new(n);
+            let state = PixelState::new(n);
             let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-            let Ok(crude) = enclose(n, &trig, &full) else { continue };
-            let mut fine = enclose(n, &trig, &full).expect("as the crude one");
+            let Ok(crude) = enclose(n, &state, &full) else { continue };
+            let mut fine = enclose(n, &state, &full).expect("as the crude one");
             refine(n, &mut fine);
-            let (hd, ht) = second_differences(n, &trig, [0.0; 3], 1e-3 * n.eps);
+            let (hd, ht) = second_differences(n, &state, [0.0; 3], 1e-3 * n.eps);
             let hd = hd.map(|row| row.map(|h| h.norm()));
             let ht = ht.map(|row| row.map(f64::abs));
             let fine = excess(&fine.hd, &hd).max(excess(&fine.ht, &ht));
@@ -1108,12 +1108,12 @@ mod tests {
     #[test]
     fn first_derivatives_match_finite_differences() {
         for n in nominals().iter().step_by(7) {
-            let trig = Trig::new(n);
+            let state = PixelState::new(n);
             let full = Region { c: [0.0; 3], r: [n.eps; 3] };
-            let Ok(e) = enclose(n, &trig, &full) else { continue };
+            let Ok(e) = enclose(n, &state, &full) else { continue };
             let h = 1e-3 * n.eps;
             for j in 0..3 {
-                let ((dp, tp), (dm, tm)) = (at(n, &trig, shifted([0.0; 3], j, h)), at(n, &trig, shifted([0.0; 3], j, -h)));
+                let ((dp, tp), (dm, tm)) = (at(n, &state, shifted([0.0; 3], j, h)), at(n, &state, shifted([0.0; 3], j, -h)));
                 let grad = (tp - tm) / (2.0 * h);
                 assert!((grad - e.grad_tau[j]).abs() <= 1e-6 * (1.0 + grad.abs()), "d tau / d delta_{j}: {grad:e} vs {:e}", e.grad_tau[j]);
                 // d (P d1) / d delta_j = P (omega_j x d0) at the nominal.
