@@ -272,23 +272,14 @@ struct Enclosure {
     base: Base,
 }
 
-/// The enclosure of a region; `Err` where it fails (too close to a singularity at this size)
-/// or the DK is degenerate.
-///
-/// Second derivatives are enclosed by their exact formulas at `c` plus a radius that holds
-/// every configuration of the region: `w_i` moves by at most `r_i`, `v_i`, `d1` and `R` by
-/// the rotation bound `a |r|`, `A^-1` by `a a0 |dA|`, and each product's radius follows from
-/// the product rule, `|x y - x0 y0| <= sup|x| |y - y0| + sup|y| |x - x0|` (ball arithmetic,
-/// with the radii of the first derivatives taken over all joints, which keeps it to a few
-/// dozen operations per pair of joints).
-/// On the closure manifold (`w_i . v_i = 0`) differentiating `A omega_j = B e_j` gives
-/// `A d omega_j / d delta_k = y_jk`, `(y_jk)_i = delta_ij p_j . omega_k + delta_ik p_i . omega_j
-/// + (w_i . omega_k)(v_i . omega_j)` with `p_i = v_i x (u_i x w_i)`; then
-/// `d_jk d1 = (d_k omega_j) x d1 + omega_j x (omega_k x d1)`. The twist is
-/// `tau = 2 atan2(T, W)` with `W = 1 + tr C`, `T = tr D`, `C = sum_i v0_i v_i^T = R0 R^T`,
-/// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
-/// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
-/// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
+/// The enclosure of a region, with norm bounds of the second derivatives (see `refine` for
+/// finer ones); `Err` where it fails (too close to a singularity at this size) or the DK is
+/// degenerate. Every configuration of the region has `w_i` within `r_i` of the center's,
+/// `v_i`, `d1` and `R` within the rotation bound `a |r|`, `A^-1` within `a a0 |dA|`, and each
+/// product within the radius the product rule gives, `|x y - x0 y0| <= sup|x| |y - y0| +
+/// sup|y| |x - x0|` (ball arithmetic, with one radius per quantity over all joints).
+/// `|d_k omega_j| <= a (|omega_k| + (1 + sqrt3 |omega_k|) |omega_j|)` follows from the
+/// formula of `y_jk` in `refine`, and the norm bounds from it with every factor at its sup.
 fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure, LeftAssemblyMode> {
     let cc = solve(n, state, region.c)?;
     let a_mat = Matrix3::from_rows(&[0, 1, 2].map(|i| cc.w[i].cross(&cc.v[i]).transpose()));
@@ -370,7 +361,18 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     Ok(Enclosure { center: cc, omega, grad_tau, hd, ht, base })
 }
 
-/// Replaces the norm bounds of an enclosure by the finer ones (see [`enclose`]).
+/// Replaces the norm bounds of an enclosure by bounds from the exact formulas of the second
+/// derivatives at the center plus the radius that holds every configuration of the region
+/// (the balls of `enclose`), which keeps it to a few dozen operations per pair of joints.
+///
+/// On the closure manifold (`w_i . v_i = 0`) differentiating `A omega_j = B e_j` gives
+/// `A d omega_j / d delta_k = y_jk`, `(y_jk)_i = delta_ij p_j . omega_k + delta_ik p_i . omega_j
+/// + (w_i . omega_k)(v_i . omega_j)` with `p_i = v_i x (u_i x w_i)`; then
+/// `d_jk d1 = (d_k omega_j) x d1 + omega_j x (omega_k x d1)`. The twist is
+/// `tau = 2 atan2(T, W)` with `W = 1 + tr C`, `T = tr D`, `C = sum_i v0_i v_i^T = R0 R^T`,
+/// `D = [d0]x C`, whose derivatives follow from those of `v_i`:
+/// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
+/// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
 fn refine(n: &Nominal, e: &mut Enclosure) {
     let Base { inv, a0, r, rot, rho_inv, rho_om, om_sup, rho_y, s_c, u_c, rho_s, rho_u, s_sup, u_sup, w_c, t_c, rho_w, rho_t, t_sup, .. } = e.base;
     let (cc, omega) = (&e.center, e.omega);
