@@ -765,9 +765,10 @@ struct Search {
 }
 
 /// Best-first branch and bound of one measure. `step` analyses a region given its
-/// enclosure (`root` for the whole box, `None` where that enclosure fails); `value` is the
-/// measure at a configuration; `floor` is a value already attained elsewhere (the search may
-/// stop once its bound is below it); `to_rad` maps values to radians, where `tol` applies.
+/// enclosure (`root` for the whole box, `None` where that enclosure fails) and a value at or
+/// below which the region's bound alone will do; `value` is the measure at a configuration;
+/// `floor` is a value already attained elsewhere (the search may stop once its bound is
+/// below it); `to_rad` maps values to radians, where `tol` applies, and `from_rad` back.
 #[allow(clippy::too_many_arguments)]
 fn search(
     n: &Nominal,
