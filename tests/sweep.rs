@@ -140,19 +140,22 @@ fn raster_maps_pixels_to_the_disc_and_back() {
 #[test]
 fn results_are_bitwise_identical_for_one_and_two_threads_and_across_runs() {
     let p = params(41, 0.01, WorkingMode::HOME);
-    let m = Grid { samples: 5 };
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let a = one.install(|| run(&p, 120.0, &m));
-    let b = two.install(|| run(&p, 120.0, &m));
-    let c = two.install(|| run(&p, 120.0, &m));
-    let bits = |s: &rotacc::sweep::Slice| -> Vec<u32> {
-        s.alpha_max_deg().iter().chain(s.beta_max_deg().iter()).map(|x| x.to_bits()).collect()
-    };
-    assert_eq!(bits(&a), bits(&b));
-    assert_eq!(bits(&b), bits(&c));
-    assert_eq!(a.pixels, b.pixels);
-    assert_eq!(a.stats(), b.stats());
+    // The certified method keeps per-thread and per-pixel caches: they must not show.
+    let methods: [&dyn Maximizer; 2] = [&Grid { samples: 5 }, &rotacc::sweep::Certified::default()];
+    for m in methods {
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let a = one.install(|| run(&p, 120.0, m));
+        let b = two.install(|| run(&p, 120.0, m));
+        let c = two.install(|| run(&p, 120.0, m));
+        let bits = |s: &rotacc::sweep::Slice| -> Vec<u32> {
+            s.alpha_max_deg().iter().chain(s.beta_max_deg().iter()).map(|x| x.to_bits()).collect()
+        };
+        assert_eq!(bits(&a), bits(&b), "{}", m.name());
+        assert_eq!(bits(&b), bits(&c), "{}", m.name());
+        assert_eq!(a.pixels, b.pixels, "{}", m.name());
+        assert_eq!(a.stats(), b.stats(), "{}", m.name());
+    }
 }
 
 #[test]
