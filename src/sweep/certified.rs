@@ -705,6 +705,16 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             return Ok(step);
         }
     }
+    // Axes along which |x| is monotone on the whole region: the maximum is on that face.
+    for j in (0..3).filter(|&j| r[j] > 0.0) {
+        let spread: f64 = (0..3).map(|k| r[k] * gram[k][j].abs()).sum();
+        for s in [1.0, -1.0] {
+            if s * xc_mm[j] - spread > need[j] {
+                step.reduced.c[j] += s * r[j];
+                step.reduced.r[j] = 0.0;
+            }
+        }
+    }
     Ok(step)
 }
 
