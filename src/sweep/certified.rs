@@ -31,7 +31,9 @@
 //!    and the problem loses a dimension; with every axis fixed the maximum is attained at a
 //!    vertex, exactly. For alpha, corner cubes at the best vertex (and, around the nominal,
 //!    the opposite one, which ties to first order) on which `|P d1|` is monotone along every
-//!    axis, and boxes covering the rest of the region all below the vertex value, give the same.
+//!    axis, and boxes covering the rest of the region all below the vertex value, give the same;
+//!    failing that, an axis along which `|P d1|` is monotone on the whole region is fixed at
+//!    that face, as for the torsion.
 //! 4. **Branch and bound.** Otherwise the region is bisected along its free axes, best upper
 //!    bound first, until `upper - lower <= tol * lower` or the budget runs out. A region whose
 //!    bound is already within `tol` of the value attained elsewhere keeps that bound, with no
