@@ -10,8 +10,9 @@
 //!    where `Psi = 2 a0 |r|` bounds the rotation away from `R(c)`: along any segment from `c`
 //!    the rotation moves at most `a |r| < Psi`, so it never reaches `Psi` (a continuation
 //!    argument). The same argument keeps every `B_ii` away from zero, so the region holds no
-//!    singularity and the sign-matched closed-form DK is that branch. The rotation away from
-//!    `R(c)` is then at most `a |r|`, which puts every `w_i`, `v_i`, `A^-1`, `B` and
+//!    singularity and the sign-matched closed-form DK is that branch; the region is also
+//!    required to stay within 90 deg of the nominal, where `sin alpha` grows with alpha. The
+//!    rotation away from `R(c)` is then at most `a |r|`, which puts every `w_i`, `v_i`, `A^-1`, `B` and
 //!    `omega_j = J e_j` of the region in a ball around its value at `c`; the exact formulas of
 //!    the second derivatives of the camera axis `d1` and of the twist angle `tau`
 //!    (`beta = |tau|`), evaluated in ball arithmetic, bound them per pair of joints on the
@@ -308,6 +309,12 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     let rot = a * rn;
     let da = (0..3).map(|i| (r[i] + rot) * (r[i] + rot)).sum::<f64>().sqrt();
     let rho_inv = a * a0 * da;
+    // Every rotation of the region is within 90 deg of the nominal (the center's has cosine
+    // (W - 2) / 2, and the region adds at most rot, with sin rot <= rot): there alpha < 90 deg
+    // and the bounds on sin alpha are bounds on alpha.
+    if !((cc.s.qw - 2.0) / 2.0 > rot * (1.0 + MARGIN)) {
+        return Err(LeftAssemblyMode);
+    }
     let omega: [Vector3<f64>; 3] = std::array::from_fn(|j| inv.column(j) * b[j]);
     let mut rho_om: f64 = 0.0;
     let mut om_sup = [0.0; 3];
