@@ -126,3 +126,28 @@ fn most_pixels_are_settled_exactly_without_bisection() {
         assert!(both as f64 >= total as f64 * share, "sigma {sigma_deg}: only {both} of {total} pixels exact at the root");
     }
 }
+
+#[test]
+fn large_errors_are_bounded_honestly_too() {
+    // At the largest joint errors the CLI takes (10 deg), with a deep bisection: boxes far
+    // from the nominal and strong nonlinearity, where no bound may be below a sample.
+    let mut rng = common::rng(41);
+    let p = params(15, 10.0);
+    let mut checked = 0;
+    for sigma_deg in [0.0, 60.0] {
+        let cert = sweep_slice(&p, sigma_deg, &Certified { budget: 4096, ..Certified::default() }, &|_| {});
+        for (i, m) in valid(&cert) {
+            let n = nominal_at(cert.tt_at(i).unwrap(), p.eps, p.mode).unwrap();
+            let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
+            assert!(ua >= m.alpha.value && ub >= m.beta.value);
+            for _ in 0..300 {
+                let dq = [0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps));
+                let Ok((a, b)) = n.error_at(&dq) else { continue };
+                assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {:.3} deg above its bound {:.3} deg", a.to_degrees(), ua.to_degrees());
+                assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {:.3} deg above its bound {:.3} deg", b.to_degrees(), ub.to_degrees());
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "only {checked} pixels checked");
+}
