@@ -45,9 +45,8 @@
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
-use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, SAMPLE_SINGULAR_SINE};
+use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, PoseMeasures, angle_of_tan2_half};
 use crate::agile_eye::base_axis;
-use crate::agile_eye::dk::solve_platform_axes;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
 use std::f64::consts::FRAC_PI_2;
@@ -140,37 +139,33 @@ impl PixelState {
 #[derive(Clone, Copy, Debug)]
 struct Sample {
     offsets: [f64; 3],
-    /// `|d0 x d1|^2`, `|d0 x d1| = sin alpha` and `1 + d0 . d1`.
-    sin2: f64,
+    m: PoseMeasures,
+    /// `|d0 x d1| = sin alpha`.
     sin_alpha: f64,
-    cos1: f64,
-    /// Scaled quaternion of `R0^T R` in the base frame, `(1 + tr, sum v0_i x v_i)`: its
-    /// real part and its scaled twist `t = (sum v0_i x v_i) . d0`.
-    qw: f64,
-    t: f64,
 }
 
 impl Sample {
-    /// `2 atan(tan(alpha/2))`, through the same operations as the grid.
+    fn new(offsets: [f64; 3], m: PoseMeasures) -> Self {
+        Sample { offsets, m, sin_alpha: m.sin2.sqrt() }
+    }
+
+    /// Alpha, through the same operations as the grid.
     fn alpha(&self) -> f64 {
-        let t2 = self.sin2 / (self.cos1 * self.cos1);
-        2.0 * t2.sqrt().atan()
+        angle_of_tan2_half(self.m.tan2_half_alpha())
     }
 
     /// The signed twist about the axis, `beta = |tau|` (magnitude as the grid computes it).
     fn tau(&self) -> f64 {
-        let t2 = self.t * self.t / (self.qw * self.qw);
-        (2.0 * t2.sqrt().atan()).copysign(self.t)
+        angle_of_tan2_half(self.m.tan2_half_beta()).copysign(self.m.t)
     }
 }
 
-/// A region's center: its sample, with the axes and the camera axis `d1` there.
+/// A region's center: its sample, with the intermediate and platform axes there.
 #[derive(Clone, Debug)]
 struct Config {
     s: Sample,
     w: [Vector3<f64>; 3],
     v: [Vector3<f64>; 3],
-    d1: Vector3<f64>,
 }
 
 /// The sample at `offsets` (the corners of the whole box are solved once per pixel).
@@ -186,32 +181,18 @@ fn sample(n: &Nominal, state: &PixelState, offsets: [f64; 3]) -> Result<Sample, 
     Ok(c)
 }
 
-/// The configuration at `offsets`, with the grid's criteria of a valid sample, so that both
-/// methods call the same pixels singular; at the nominal pose itself its DK is known.
+/// The configuration at `offsets` (through [`Nominal::solve`], as the grid's samples); at
+/// the nominal pose itself its DK is known.
 #[inline(always)]
 fn solve(n: &Nominal, state: &PixelState, offsets: [f64; 3]) -> Result<Config, LeftAssemblyMode> {
     if offsets == [0.0; 3] {
-        return Ok(measures(n, offsets, n.w0, n.v0));
+        let m = n.measures(&n.v0);
+        return Ok(Config { s: Sample::new(offsets, m), w: n.w0, v: n.v0 });
     }
     let w = state.axes(n, &offsets);
     state.solves.set(state.solves.get() + 1);
-    let (v, min_sine) = solve_platform_axes(&w, &n.signs).ok_or(LeftAssemblyMode)?;
-    let c = measures(n, offsets, w, v);
-    if !(c.s.qw >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
-        return Err(LeftAssemblyMode);
-    }
-    Ok(c)
-}
-
-/// The configuration with axes `w`, `v`, and its measures, through the grid's operations.
-#[inline(always)]
-fn measures(n: &Nominal, offsets: [f64; 3], w: [Vector3<f64>; 3], v: [Vector3<f64>; 3]) -> Config {
-    let qw = 1.0 + n.v0[0].dot(&v[0]) + n.v0[1].dot(&v[1]) + n.v0[2].dot(&v[2]);
-    let t = n.g[0].dot(&v[0]) + n.g[1].dot(&v[1]) + n.g[2].dot(&v[2]);
-    let d1 = v[0] * n.a[0] + v[1] * n.a[1] + v[2] * n.a[2];
-    let sin2 = n.d0.cross(&d1).norm_squared();
-    let s = Sample { offsets, sin2, sin_alpha: sin2.sqrt(), cos1: 1.0 + n.d0.dot(&d1), qw, t };
-    Config { s, w, v, d1 }
+    let (v, m) = n.solve(&w)?;
+    Ok(Config { s: Sample::new(offsets, m), w, v })
 }
 
 /// A box of joint offsets: center and per-axis half-widths (zero where fixed on a face).
@@ -312,7 +293,7 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     // Every rotation of the region is within 90 deg of the nominal (the center's has cosine
     // (W - 2) / 2, and the region adds at most rot, with sin rot <= rot): there alpha < 90 deg
     // and the bounds on sin alpha are bounds on alpha.
-    if !((cc.s.qw - 2.0) / 2.0 > rot * (1.0 + MARGIN)) {
+    if !((cc.s.m.one_plus_trace - 2.0) / 2.0 > rot * (1.0 + MARGIN)) {
         return Err(LeftAssemblyMode);
     }
     let omega: [Vector3<f64>; 3] = std::array::from_fn(|j| inv.column(j) * b[j]);
@@ -338,7 +319,7 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     let u_c: Vector3<f64> = (0..3).map(|i| cc.v[i].cross(&n.g[i])).sum();
     let (rho_s, rho_u) = (3.0 * rot, g_sum * rot);
     let (s_sup, u_sup) = (s_c.norm() + rho_s, u_c.norm() + rho_u);
-    let (w_c, t_c) = (cc.s.qw, cc.s.t);
+    let (w_c, t_c) = (cc.s.m.one_plus_trace, cc.s.m.t);
     let (rho_w, rho_t) = (3.0 * rot, g_sum * rot);
     let w_lo = w_c - rho_w;
     if !(w_lo > 0.0) {
@@ -398,7 +379,7 @@ fn refine(n: &Nominal, e: &mut Enclosure) {
             go[i][k] = n.g[i].dot(&omega[k]);
         }
     }
-    let d1 = cc.d1;
+    let d1 = cc.s.m.d1;
     let oxd = omega.map(|o| o.cross(&d1));
     let d0 = n.d0;
     for j in 0..3 {
@@ -601,8 +582,8 @@ const fn vertices(sets: [u8; 3]) -> u64 {
 fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, prune: f64) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
     let project = |x: Vector3<f64>| x - d0 * d0.dot(&x);
-    let xc = project(e.center.d1);
-    let mm: [Vector3<f64>; 3] = e.omega.map(|w| project(w.cross(&e.center.d1)));
+    let xc = project(e.center.s.m.d1);
+    let mm: [Vector3<f64>; 3] = e.omega.map(|w| project(w.cross(&e.center.s.m.d1)));
     let r = region.r;
     let rem = remainder(&e.hd, &r);
     // Squared norms: comparisons need no square roots.
@@ -1019,7 +1000,7 @@ mod tests {
     /// `P d1` and `tau` at joint offsets `d`, from the DK.
     fn at(n: &Nominal, state: &PixelState, d: [f64; 3]) -> (Vector3<f64>, f64) {
         let c = solve(n, state, d).expect("a regular pose");
-        (c.d1 - n.d0 * n.d0.dot(&c.d1), c.s.tau())
+        (c.s.m.d1 - n.d0 * n.d0.dot(&c.s.m.d1), c.s.tau())
     }
 
     fn shifted(d: [f64; 3], j: usize, x: f64) -> [f64; 3] {

@@ -69,6 +69,42 @@ pub struct Nominal {
     pub(crate) uw0: [Vector3<f64>; 3],
 }
 
+/// The measures of a pose against the nominal, as every method computes them. Tilt:
+/// `tan(alpha/2) = |d0 x d1| / (1 + d0 . d1)`. Torsion: the relative rotation's quaternion
+/// scaled by `4w` is `(1 + tr, sum_i v0_i x v_i)` in the base frame, and its twist about `d0`
+/// gives `tan(beta/2) = |t| / (1 + tr)`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PoseMeasures {
+    /// `1 + tr(R0^T R)`.
+    pub one_plus_trace: f64,
+    /// The scaled twist `t = (sum_i v0_i x v_i) . d0`.
+    pub t: f64,
+    /// The axis of symmetry `d1 = R a`, `|d0 x d1|^2` and `1 + d0 . d1`.
+    pub d1: Vector3<f64>,
+    pub sin2: f64,
+    pub cos1: f64,
+}
+
+impl PoseMeasures {
+    /// `tan^2(alpha/2)`.
+    #[inline(always)]
+    pub fn tan2_half_alpha(&self) -> f64 {
+        self.sin2 / (self.cos1 * self.cos1)
+    }
+
+    /// `tan^2(beta/2)`.
+    #[inline(always)]
+    pub fn tan2_half_beta(&self) -> f64 {
+        self.t * self.t / (self.one_plus_trace * self.one_plus_trace)
+    }
+}
+
+/// An angle from the square of the tangent of its half, `2 atan(sqrt(t2))`.
+#[inline(always)]
+pub(crate) fn angle_of_tan2_half(t2: f64) -> f64 {
+    2.0 * t2.sqrt().atan()
+}
+
 /// A perturbed pose the sweep must not give a number for: the direct kinematics
 /// degenerates, leaves the nominal's working mode (a singularity was crossed), or lands
 /// more than 120 deg away (another assembly mode).
@@ -105,23 +141,37 @@ impl Nominal {
         [0, 1, 2].map(|i| self.axis(i, dq[i].sin_cos()))
     }
 
-    /// `(tan^2(alpha/2), tan^2(beta/2))` at the perturbed intermediate axes `w`, both
-    /// monotone in the pair. Tilt: `tan(alpha/2) = |d0 x d1| / (1 + d0 . d1)`. Torsion: the
-    /// relative rotation's quaternion scaled by `4w` is `(1 + tr, sum_i v0_i x v_i)` in the
-    /// base frame, and its twist about `d0` gives `tan(beta/2) = |t| / (1 + tr)`.
+    /// The DK in the nominal's working mode at the perturbed intermediate axes `w`, with its
+    /// measures; [`LeftAssemblyMode`] where the sample is degenerate, lands more than 120 deg
+    /// from the nominal (`1 + tr = 2 + 2 cos(angle)` below 1) or within
+    /// [`SAMPLE_SINGULAR_SINE`] of a leg singularity. Every method evaluates samples through
+    /// this, so that they agree to the bit and call the same pixels singular.
     #[inline(always)]
-    pub fn half_tangents_sq(&self, w: &[Vector3<f64>; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+    pub(crate) fn solve(&self, w: &[Vector3<f64>; 3]) -> Result<([Vector3<f64>; 3], PoseMeasures), LeftAssemblyMode> {
         let (v, min_sine) = solve_platform_axes(w, &self.signs).ok_or(LeftAssemblyMode)?;
-        let one_plus_trace = 1.0 + self.v0[0].dot(&v[0]) + self.v0[1].dot(&v[1]) + self.v0[2].dot(&v[2]);
-        // 1 + tr = 2 + 2 cos(angle): below 1 the relative rotation exceeds 120 deg.
-        if !(one_plus_trace >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+        let m = self.measures(&v);
+        if !(m.one_plus_trace >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
             return Err(LeftAssemblyMode);
         }
+        Ok((v, m))
+    }
+
+    /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).
+    #[inline(always)]
+    pub(crate) fn measures(&self, v: &[Vector3<f64>; 3]) -> PoseMeasures {
+        let one_plus_trace = 1.0 + self.v0[0].dot(&v[0]) + self.v0[1].dot(&v[1]) + self.v0[2].dot(&v[2]);
         let t = self.g[0].dot(&v[0]) + self.g[1].dot(&v[1]) + self.g[2].dot(&v[2]);
         let d1 = v[0] * self.a[0] + v[1] * self.a[1] + v[2] * self.a[2];
         let sin2 = self.d0.cross(&d1).norm_squared();
-        let cos1 = 1.0 + self.d0.dot(&d1);
-        Ok((sin2 / (cos1 * cos1), t * t / (one_plus_trace * one_plus_trace)))
+        PoseMeasures { one_plus_trace, t, d1, sin2, cos1: 1.0 + self.d0.dot(&d1) }
+    }
+
+    /// `(tan^2(alpha/2), tan^2(beta/2))` at the perturbed intermediate axes `w`, both
+    /// monotone in the pair.
+    #[inline(always)]
+    pub fn half_tangents_sq(&self, w: &[Vector3<f64>; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+        let (_, m) = self.solve(w)?;
+        Ok((m.tan2_half_alpha(), m.tan2_half_beta()))
     }
 
     /// The error pair (radians) at joint offsets `dq` (radians).
@@ -206,7 +256,7 @@ impl Best {
         let extremum = |t2: f64, at: [usize; 3]| {
             let ends = at.iter().filter(|&&k| k == 0 || k == n - 1).count();
             Extremum {
-                value: 2.0 * t2.sqrt().atan(),
+                value: angle_of_tan2_half(t2),
                 offsets: at.map(&offset),
                 location: BoxLocation::from_ends(ends),
                 upper: None,
