@@ -214,6 +214,11 @@ const SIGNS: [[f64; 3]; 8] = [
 ];
 
 impl Region {
+    /// The whole box `[-eps, eps]^3`.
+    fn whole(eps: f64) -> Self {
+        Region { c: [0.0; 3], r: [eps; 3] }
+    }
+
     fn vertex(&self, s: [f64; 3]) -> [f64; 3] {
         std::array::from_fn(|j| self.c[j] + s[j] * self.r[j])
     }
@@ -782,7 +787,7 @@ fn search(
     to_rad: impl Fn(f64) -> f64,
     from_rad: impl Fn(f64) -> f64,
 ) -> Result<Search, LeftAssemblyMode> {
-    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let full = Region::whole(n.eps);
     // Most pixels are settled exactly on the whole box: no queue for them.
     if let Some(Ok(s)) = root.map(|e| step(e, &full, f64::NEG_INFINITY))
         && s.exact
@@ -894,15 +899,12 @@ fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample
     Search { lower: best, at, upper: start.upper.max(best), ..start }
 }
 
-fn location(offsets: &[f64; 3], eps: f64) -> BoxLocation {
-    BoxLocation::from_ends(offsets.iter().filter(|d| d.abs() == eps).count())
-}
 
 /// Whether the root box's certificates close alpha and beta exactly, without bisection
 /// (`None` where its enclosure fails): for diagnostics and tests.
 pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
     let state = PixelState::new(n);
-    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let full = Region::whole(n.eps);
     let mut e = enclose(n, &state, &full).ok()?;
     refine(n, &mut e);
     let a = alpha_step(n, &state, &e, &full, f64::NEG_INFINITY).ok()?.exact;
@@ -917,7 +919,7 @@ impl Maximizer for Certified {
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let state = PixelState::new(n);
-        let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+        let full = Region::whole(n.eps);
         // Most pixels are settled on the whole box with norm bounds; most others with the
         // finer bounds; the rest are searched.
         let Ok(mut root) = enclose(n, &state, &full) else {
@@ -937,19 +939,25 @@ impl Maximizer for Certified {
 /// The pixel settled on the whole box `full` with the enclosure `e`, where every measure's
 /// maximum is proven at a vertex.
 fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
-    let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+    let full = Region::whole(n.eps);
     let none = f64::NEG_INFINITY;
     let a = alpha_step(n, state, e, &full, none).ok().filter(|s| s.exact)?;
     let plus = twist_step(n, state, e, &full, 1.0, none).ok().filter(|s| s.exact)?;
     let minus = twist_step(n, state, e, &full, -1.0, none).ok().filter(|s| s.exact)?;
     let beta = if minus.lower > plus.lower { minus } else { plus };
     let alpha = sample(n, state, a.at).ok()?.alpha();
-    Some(PixelMax {
-        alpha: Extremum { value: alpha, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha) },
-        beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta.lower) },
-        evaluations: state.solves.get(),
-        certified: Some(true),
-    })
+    Some(pixel_max(n, state, (alpha, a.at, alpha), (beta.lower, beta.at, beta.lower), true))
+}
+
+/// The pixel's result from each measure's `(value, offsets, upper)`, radians.
+fn pixel_max(n: &Nominal, state: &PixelState, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64), certified: bool) -> PixelMax {
+    let extremum = |(value, offsets, upper): (f64, [f64; 3], f64)| Extremum {
+        value,
+        offsets,
+        location: BoxLocation::from_ends(offsets.iter().filter(|d| d.abs() == n.eps).count()),
+        upper: Some(upper),
+    };
+    PixelMax { alpha: extremum(alpha), beta: extremum(beta), evaluations: state.solves.get(), certified: Some(certified) }
 }
 
 impl Certified {
@@ -979,12 +987,7 @@ impl Certified {
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
         let alpha_lower = sample(n, state, a.at)?.alpha();
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
-        Ok(PixelMax {
-            alpha: Extremum { value: alpha_lower, offsets: a.at, location: location(&a.at, n.eps), upper: Some(alpha_upper) },
-            beta: Extremum { value: beta.lower, offsets: beta.at, location: location(&beta.at, n.eps), upper: Some(beta_upper) },
-            evaluations: state.solves.get(),
-            certified: Some(a.converged && beta_converged),
-        })
+        Ok(pixel_max(n, state, (alpha_lower, a.at, alpha_upper), (beta.lower, beta.at, beta_upper), a.converged && beta_converged))
     }
 }
 
@@ -1087,7 +1090,7 @@ mod tests {
         let (mut fine_excess, mut ratio) = (vec![], vec![]);
         for n in &nominals() {
             let state = PixelState::new(n);
-            let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+            let full = Region::whole(n.eps);
             let Ok(crude) = enclose(n, &state, &full) else { continue };
             let mut fine = enclose(n, &state, &full).expect("as the crude one");
             refine(n, &mut fine);
@@ -1112,7 +1115,7 @@ mod tests {
     fn first_derivatives_match_finite_differences() {
         for n in nominals().iter().step_by(7) {
             let state = PixelState::new(n);
-            let full = Region { c: [0.0; 3], r: [n.eps; 3] };
+            let full = Region::whole(n.eps);
             let Ok(e) = enclose(n, &state, &full) else { continue };
             let h = 1e-3 * n.eps;
             for j in 0..3 {
