@@ -119,7 +119,7 @@ fn most_pixels_are_settled_exactly_without_bisection() {
             let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, f64::to_radians(sigma_deg));
             let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
             total += 1;
-            if rotacc::sweep::certified::root_exactness(&n) == Some((true, true)) {
+            if rotacc::sweep::certified::settled_on_whole_box(&n) {
                 both += 1;
             }
         }

@@ -899,17 +899,35 @@ fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample
     Search { lower: best, at, upper: start.upper.max(best), ..start }
 }
 
+/// Whether the certified method settles the pixel of `n` on the whole box, both measures'
+/// maxima proven at vertices without bisection: for diagnostics and tests.
+pub fn settled_on_whole_box(n: &Nominal) -> bool {
+    matches!(settle_whole_box(n, &PixelState::new(n)), WholeBox::Settled(_))
+}
 
-/// Whether the root box's certificates close alpha and beta exactly, without bisection
-/// (`None` where its enclosure fails): for diagnostics and tests.
-pub fn root_exactness(n: &Nominal) -> Option<(bool, bool)> {
-    let state = PixelState::new(n);
-    let full = Region::whole(n.eps);
-    let mut e = enclose(n, &state, &full).ok()?;
-    refine(n, &mut e);
-    let a = alpha_step(n, &state, &e, &full, f64::NEG_INFINITY).ok()?.exact;
-    let b = [1.0, -1.0].iter().all(|&s| twist_step(n, &state, &e, &full, s, f64::NEG_INFINITY).is_ok_and(|t| t.exact));
-    Some((a, b))
+/// What the whole box gives: the pixel, or the enclosure the search starts from (`None`
+/// where it fails). Built once per pixel and moved once: boxing the enclosure would cost an
+/// allocation per pixel.
+#[allow(clippy::large_enum_variant)]
+enum WholeBox {
+    Settled(PixelMax),
+    Open(Option<Enclosure>),
+}
+
+/// The pixel settled on the whole box, with norm bounds first and the finer ones where those
+/// do not do.
+fn settle_whole_box(n: &Nominal, state: &PixelState) -> WholeBox {
+    let Ok(mut root) = enclose(n, state, &Region::whole(n.eps)) else {
+        return WholeBox::Open(None);
+    };
+    if let Some(pixel) = settle(n, state, &root) {
+        return WholeBox::Settled(pixel);
+    }
+    refine(n, &mut root);
+    match settle(n, state, &root) {
+        Some(pixel) => WholeBox::Settled(pixel),
+        None => WholeBox::Open(Some(root)),
+    }
 }
 
 impl Maximizer for Certified {
@@ -919,24 +937,15 @@ impl Maximizer for Certified {
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let state = PixelState::new(n);
-        let full = Region::whole(n.eps);
-        // Most pixels are settled on the whole box with norm bounds; most others with the
-        // finer bounds; the rest are searched.
-        let Ok(mut root) = enclose(n, &state, &full) else {
-            return self.search_pixel(n, &state, None);
-        };
-        if let Some(pixel) = settle(n, &state, &root) {
-            return Ok(pixel);
+        // Most pixels are settled on the whole box; the rest are searched.
+        match settle_whole_box(n, &state) {
+            WholeBox::Settled(pixel) => Ok(pixel),
+            WholeBox::Open(root) => self.search_pixel(n, &state, root.as_ref()),
         }
-        refine(n, &mut root);
-        if let Some(pixel) = settle(n, &state, &root) {
-            return Ok(pixel);
-        }
-        self.search_pixel(n, &state, Some(&root))
     }
 }
 
-/// The pixel settled on the whole box `full` with the enclosure `e`, where every measure's
+/// The pixel settled on the whole box with its enclosure `e`, where every measure's
 /// maximum is proven at a vertex.
 fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
     let full = Region::whole(n.eps);
