@@ -115,7 +115,7 @@ impl PixelState {
             } else if d == -self.eps {
                 self.minus
             } else {
-                d.sin_cos()
+                small_sin_cos(d)
             };
             n.axis(i, sc)
         })
@@ -133,6 +133,21 @@ impl PixelState {
         }
         Some(index)
     }
+}
+
+/// `d.sin_cos()` for the offsets inside the box, where a few terms of the Taylor series are
+/// exact to the last bit or so and cost a tenth of the library's call (most of the search's
+/// samples are at such offsets); the library's beyond `|d| = 2^-7`. The truncation is below
+/// `d^9 / 9! < 1e-24 |d|` there.
+#[inline(always)]
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    if !(d.abs() <= 0.0078125) {
+        return d.sin_cos();
+    }
+    let d2 = d * d;
+    let sin = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 - d2 / 5040.0));
+    let cos = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0 + d2 / 40320.0)));
+    (sin, cos)
 }
 
 /// The measures at a joint offset of the box, from the exact DK there.
@@ -737,10 +752,11 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced })
 }
 
-/// A region waiting in the branch and bound, ordered by its parent's upper bound.
+/// A region waiting in the branch and bound, ordered by its parent's upper bound: the
+/// bound and the region's index in [`Queue::regions`].
 struct Open {
     upper: f64,
-    region: Region,
+    index: u32,
 }
 
 impl PartialEq for Open {
@@ -757,6 +773,52 @@ impl PartialOrd for Open {
 impl Ord for Open {
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
         self.upper.total_cmp(&o.upper)
+    }
+}
+
+/// The open regions of a search, best bound first. The heap moves only bounds and indices;
+/// the regions stay where they were stored. Both buffers are kept per thread from one search
+/// to the next, so that a search allocates nothing once its thread has warmed up.
+struct Queue {
+    heap: BinaryHeap<Open>,
+    regions: Vec<Region>,
+}
+
+thread_local!(static SPARE_QUEUE: std::cell::Cell<Option<(BinaryHeap<Open>, Vec<Region>)>> = const { std::cell::Cell::new(None) });
+
+impl Queue {
+    /// An empty queue, on this thread's spare buffers if it has them.
+    fn new() -> Self {
+        let (heap, regions) = SPARE_QUEUE.with(|spare| spare.take()).unwrap_or_default();
+        Queue { heap, regions }
+    }
+
+    fn push(&mut self, upper: f64, region: Region) {
+        self.regions.push(region);
+        self.heap.push(Open { upper, index: (self.regions.len() - 1) as u32 });
+    }
+
+    /// Puts back a region just popped, under the same bound.
+    fn restore(&mut self, upper: f64, index: u32) {
+        self.heap.push(Open { upper, index });
+    }
+
+    fn pop(&mut self) -> Option<(f64, u32, Region)> {
+        self.heap.pop().map(|o| (o.upper, o.index, self.regions[o.index as usize]))
+    }
+
+    /// The best bound still open.
+    fn peek_upper(&self) -> Option<f64> {
+        self.heap.peek().map(|o| o.upper)
+    }
+}
+
+impl Drop for Queue {
+    fn drop(&mut self) {
+        let (mut heap, mut regions) = (std::mem::take(&mut self.heap), std::mem::take(&mut self.regions));
+        heap.clear();
+        regions.clear();
+        SPARE_QUEUE.with(|spare| spare.set(Some((heap, regions))));
     }
 }
 
@@ -795,32 +857,58 @@ fn search(
         return Ok(Search { lower: s.lower, at: s.at, upper: s.lower, converged: true });
     }
     let mut best = Search { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false };
-    let mut open = BinaryHeap::new();
-    open.push(Open { upper: f64::INFINITY, region: full });
+    let mut open = Queue::new();
+    open.push(f64::INFINITY, full);
     let mut analysed = 0;
-    let done = |upper: f64, lower: f64| to_rad(upper) <= to_rad(lower.max(floor)) * (1.0 + tol);
-    while let Some(top) = open.pop() {
+    // `to_rad(upper) <= to_rad(attained) (1 + tol)`, with the threshold and its image under
+    // `from_rad` kept for the last attained value: `to_rad` (an arcsine for alpha) is then
+    // evaluated only for bounds within MARGIN of the threshold.
+    let limit = std::cell::Cell::new((f64::NAN, f64::NAN, f64::NAN));
+    let threshold = |attained: f64| {
+        let (key, rad, value) = limit.get();
+        if key == attained {
+            return (rad, value);
+        }
+        let rad = to_rad(attained) * (1.0 + tol);
+        let value = from_rad(rad);
+        limit.set((attained, rad, value));
+        (rad, value)
+    };
+    let done = |upper: f64, lower: f64| {
+        let (rad, value) = threshold(lower.max(floor));
+        if value.is_finite() {
+            let slack = MARGIN * value.abs();
+            if upper <= value - slack {
+                return true;
+            }
+            if upper > value + slack {
+                return false;
+            }
+        }
+        to_rad(upper) <= rad
+    };
+    while let Some((top_upper, top_index, top_region)) = open.pop() {
         // A search that has not brought its bound within a factor STALL of what it attained
         // after a sixteenth of its budget is next to a singularity: the rest would be spent
         // in vain, so it stops there.
-        let stalled = analysed == budget / 16 && !(to_rad(top.upper) <= STALL * to_rad(best.lower.max(floor)));
-        if done(top.upper, best.lower) || analysed >= budget || stalled {
-            open.push(top);
+        let stalled = analysed == budget / 16 && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)));
+        if done(top_upper, best.lower) || analysed >= budget || stalled {
+            open.restore(top_upper, top_index);
             break;
         }
         analysed += 1;
         // A region whose bound is within tol of what is attained needs no more than its bound.
         // (Slightly inside, so that rounding through to_rad cannot undo `done` for it.)
         let attained = best.lower.max(floor);
-        let prune = if attained.is_finite() && attained > 0.0 { from_rad(to_rad(attained) * (1.0 + tol)) * (1.0 - MARGIN) } else { f64::NEG_INFINITY };
-        let analyse = |e: &Enclosure| step(e, &top.region, prune);
+        let prune = if attained.is_finite() && attained > 0.0 { threshold(attained).1 * (1.0 - MARGIN) } else { f64::NEG_INFINITY };
+        let analyse = |e: &Enclosure| step(e, &top_region, prune);
         let result = match (analysed, root) {
             (1, Some(e)) => analyse(e),
             (1, None) => Err(LeftAssemblyMode),
             // Norm bounds first: they settle a region, or show it cannot hold the maximum,
             // at less than half the cost of the finer ones.
-            _ => enclose(n, state, &top.region).and_then(|mut e| match analyse(&e)? {
-                s if s.exact || done(s.upper.min(top.upper), best.lower.max(s.lower)) => Ok(s),
+            _ => enclose(n, state, &top_region).and_then(|mut e| match analyse(&e)? {
+                s if s.exact || done(s.upper.min(top_upper), best.lower.max(s.lower)) => Ok(s),
                 _ => {
                     refine(n, &mut e);
                     analyse(&e)
@@ -834,25 +922,25 @@ fn search(
                     best.at = s.at;
                 }
                 if !s.exact {
-                    let upper = s.upper.min(top.upper);
+                    let upper = s.upper.min(top_upper);
                     if done(upper, best.lower) {
                         // Kept whole: its bound stays part of the answer.
-                        open.push(Open { upper, region: top.region });
-                    } else if s.reduced != top.region {
-                        open.push(Open { upper, region: s.reduced });
+                        open.restore(upper, top_index);
+                    } else if s.reduced != top_region {
+                        open.push(upper, s.reduced);
                     } else {
-                        open.extend(top.region.split().map(|region| Open { upper, region }));
+                        top_region.split().for_each(|region| open.push(upper, region));
                     }
                 }
             }
             // Too close to a singularity to be bounded at this size: split, keeping the bound.
-            Err(_) => open.extend(top.region.split().map(|region| Open { upper: top.upper, region })),
+            Err(_) => top_region.split().for_each(|region| open.push(top_upper, region)),
         }
     }
-    if let Some(t) = open.peek() {
-        if !done(t.upper, best.lower) {
+    if let Some(top_upper) = open.peek_upper() {
+        if !done(top_upper, best.lower) {
             // Not certified: the attained value is at least the corners' (the grid's ends).
-            let upper = t.upper;
+            let upper = top_upper;
             for s in SIGNS {
                 let at = full.vertex(s);
                 let v = value(&sample(n, state, at)?);
@@ -863,7 +951,7 @@ fn search(
             }
             return Ok(Search { upper: upper.max(best.lower), converged: false, ..best });
         }
-        return Ok(Search { upper: t.upper.max(best.lower), converged: true, ..best });
+        return Ok(Search { upper: top_upper.max(best.lower), converged: true, ..best });
     }
     Ok(Search { upper: best.lower, converged: true, ..best })
 }
@@ -1118,6 +1206,18 @@ mod tests {
         let (fine, ratio) = (median(&mut fine_excess), median(&mut ratio));
         assert!(fine <= 1.0, "median excess of the fine bounds {fine}");
         assert!(ratio >= 10.0, "median ratio of crude to fine excess {ratio}");
+    }
+
+    #[test]
+    fn small_sin_cos_matches_the_library_to_an_ulp() {
+        let mut worst: f64 = 0.0;
+        for k in -2000..=2000 {
+            let d = k as f64 * 0.0078125 / 2000.0 * (1.0 + 1e-3 * (k as f64).sin());
+            let ((s, c), (ls, lc)) = (small_sin_cos(d), d.sin_cos());
+            worst = worst.max((s - ls).abs() / (f64::EPSILON * ls.abs().max(f64::MIN_POSITIVE))).max((c - lc).abs() / f64::EPSILON);
+        }
+        assert!(worst <= 1.0, "{worst} ulp");
+        assert_eq!(small_sin_cos(0.5), 0.5f64.sin_cos());
     }
 
     #[test]
