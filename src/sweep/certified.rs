@@ -511,6 +511,46 @@ struct Step {
     exact: bool,
     /// A smaller region known to hold the maximum (faces fixed by monotonicity).
     reduced: Region,
+    /// The model behind `upper`, which also bounds every subregion (`None` where the region
+    /// was only bounded against `prune`).
+    model: Option<Model>,
+}
+
+/// A measure's first-order model at a region's center `c` and the remainder that holds on
+/// the whole region: `|x + sum_j m_j (delta_j - c_j)| + rem` bounds `sin alpha`, and
+/// `t + g . (delta - c) + rem` bounds the (signed) twist. Maximised over a subregion it bounds
+/// the measure there, with no enclosure of the subregion: most children of a split region
+/// are shown this way to lie below what is attained elsewhere.
+#[derive(Clone, Copy, Debug)]
+struct Model {
+    c: [f64; 3],
+    rem: f64,
+    kind: ModelKind,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum ModelKind {
+    Norm { x: Vector3<f64>, m: [Vector3<f64>; 3] },
+    Linear { t: f64, g: [f64; 3] },
+}
+
+impl Model {
+    /// The model's bound on a subregion of its region.
+    fn bound(&self, sub: &Region) -> f64 {
+        let d: [f64; 3] = std::array::from_fn(|j| sub.c[j] - self.c[j]);
+        match self.kind {
+            ModelKind::Norm { x, m } => {
+                let center = x + m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
+                let half = [m[0] * sub.r[0], m[1] * sub.r[1], m[2] * sub.r[2]];
+                let mut best2: f64 = 0.0;
+                for s in SIGNS {
+                    best2 = best2.max((center + half[0] * s[0] + half[1] * s[1] + half[2] * s[2]).norm_squared());
+                }
+                best2.sqrt() + self.rem
+            }
+            ModelKind::Linear { t, g } => t + (0..3).map(|j| g[j] * d[j] + g[j].abs() * sub.r[j]).sum::<f64>() + self.rem,
+        }
+    }
 }
 
 /// The vertices of the boxes that cover a region minus its corner cubes, as masks over the
@@ -618,11 +658,11 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
     }
     let best = best2.sqrt();
     if best + rem <= prune {
-        return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region });
+        return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region, model: None });
     }
     let at = region.vertex(best_s);
     let vc = sample(n, state, at)?;
-    let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region };
+    let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region, model: None };
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
     // monotone along every axis, and boxes covering the rest, all below the best vertex value.
     let mm_norm = mm.map(|m| m.norm());
@@ -725,6 +765,7 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             }
         }
     }
+    step.model = Some(Model { c: region.c, rem, kind: ModelKind::Norm { x: xc, m: mm } });
     Ok(step)
 }
 
@@ -733,9 +774,10 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
-    let upper = sign * cc.s.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + remainder(&e.ht, &r);
+    let rem = remainder(&e.ht, &r);
+    let upper = sign * cc.s.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + rem;
     if upper <= prune {
-        return Ok(Step { upper, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region });
+        return Ok(Step { upper, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region, model: None });
     }
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
@@ -749,7 +791,8 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     let at = reduced.vertex(toward);
     let value = sign * sample(n, state, at)?.tau();
     let exact = reduced.r == [0.0; 3];
-    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced })
+    let model = (!exact).then(|| Model { c: region.c, rem, kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } });
+    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced, model })
 }
 
 /// A region waiting in the branch and bound, ordered by its parent's upper bound: the
@@ -929,7 +972,11 @@ fn search(
                     } else if s.reduced != top_region {
                         open.push(upper, s.reduced);
                     } else {
-                        top_region.split().for_each(|region| open.push(upper, region));
+                        // Each child under its parent's model: most are below what is attained.
+                        for child in top_region.split() {
+                            let bound = s.model.map_or(upper, |m| m.bound(&child).min(upper));
+                            open.push(bound, child);
+                        }
                     }
                 }
             }
