@@ -6,7 +6,7 @@
 //!
 //! 1. **Enclosures of the kinematics on a region.** At `c`, `A` and `J = A^-1 B` are
 //!    computed exactly. With `a0 >= |A(c)^-1|_2`, every configuration of the region (on the
-//!    branch of the DK continuous from `c`) has `|A^-1| <= a = a0 / (1 - a0 (|r| + sqrt3 Psi))`,
+//!    branch of the DK continuous from `c`) has `|A^-1| <= a = a0 / (1 - a0 (|r| + Psi + sqrt3 Psi^2))`,
 //!    where `Psi = 2 a0 |r|` bounds the rotation away from `R(c)`: along any segment from `c`
 //!    the rotation moves at most `a |r| < Psi`, so it never reaches `Psi` (a continuation
 //!    argument). The same argument keeps every `B_ii` away from zero, so the region holds no
@@ -291,14 +291,17 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     let inv = a_mat.try_inverse().ok_or(LeftAssemblyMode)?;
     let a0 = spectral_norm_bound(&inv);
     let rn = region.norm_r();
-    let psi = 2.0 * a0 * rn;
-    // |A(delta) - A(c)|_F <= sqrt(sum (r_i + Psi)^2) <= |r| + sqrt3 Psi.
-    let denom = 1.0 - a0 * (rn + SQRT3 * psi);
+    // The platform turns at |A^-1 B delta'| <= a |B r|, with |B_ii| at most its value at c plus
+    // the change of w_i and v_i (below the cruder Psi0 = 2 a0 |r| >= Psi).
+    let psi0 = 2.0 * a0 * rn;
+    let rb = (0..3).map(|i| ((b[i].abs() + region.r[i] + psi0).min(1.0) * region.r[i]).powi(2)).sum::<f64>().sqrt();
+    let psi = 2.0 * a0 * rb;
+    let denom = 1.0 - a0 * a_change(rn, psi);
     if !(denom > 0.0) {
         return Err(LeftAssemblyMode);
     }
     let a = a0 / denom * (1.0 + MARGIN);
-    if !(a * rn < psi * (1.0 - MARGIN) || rn == 0.0) {
+    if !(a * rb < psi * (1.0 - MARGIN) || rn == 0.0) {
         return Err(LeftAssemblyMode);
     }
     if (0..3).any(|i| !(b[i].abs() > (region.r[i] + psi) * (1.0 + MARGIN))) {
@@ -307,9 +310,8 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     let r = region.r;
     let r_max = r[0].max(r[1]).max(r[2]);
     // How far the region's configurations are from the center's.
-    let rot = a * rn;
-    let da = (0..3).map(|i| (r[i] + rot) * (r[i] + rot)).sum::<f64>().sqrt();
-    let rho_inv = a * a0 * da;
+    let rot = a * rb;
+    let rho_inv = a * a0 * a_change(rn, rot);
     // Every rotation of the region is within 90 deg of the nominal (the center's has cosine
     // (W - 2) / 2, and the region adds at most rot, with sin rot <= rot): there alpha < 90 deg
     // and the bounds on sin alpha are bounds on alpha.
@@ -369,6 +371,20 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
         }
     }
     Ok(Enclosure { center: cc, omega, grad_tau, hd, ht, base })
+}
+
+/// A bound of `|A(delta) - A(c)|_2` over the configurations within `rn = |r|` of the center in
+/// joint offsets and within the angle `rot` of its rotation: `|r| + rot + sqrt3 rot^2`. Row `i`
+/// of `A` is `w_i x v_i`. Turning the joints moves the rows by `(w_i(delta) - w_i) x v_i(delta)`,
+/// of norms at most `r_i`: `|r|` in all. Turning the platform by `theta <= rot` about `k` moves
+/// them by `w_i x (R - I) v_i = -sin theta (w_i . k) v_i + (1 - cos theta) w_i x (k x (k x v_i))`
+/// (Rodrigues, with `w_i . v_i = 0` at the center), whose first part is
+/// `-sin theta diag(w_i . k) V` with `V` the orthonormal rows `v_i`, of norm at most
+/// `sin theta`, and whose second has rows of norm at most `theta^2 / 2`. (The rows' norms
+/// alone would give `|r| + sqrt3 rot`: next to a singularity the continuation below then
+/// fails on boxes `sqrt3` times smaller.)
+fn a_change(rn: f64, rot: f64) -> f64 {
+    rn + rot + SQRT3 * rot * rot
 }
 
 /// Replaces the norm bounds of an enclosure by bounds from the exact formulas of the second
