@@ -81,6 +81,65 @@ struct PixelState {
     minus: (f64, f64),
     solves: std::cell::Cell<u64>,
     corners: std::cell::RefCell<[Option<Sample>; 8]>,
+    /// The enclosures of the regions the pixel's searches have analysed.
+    enclosures: std::cell::RefCell<EnclosureCache>,
+}
+
+/// The enclosures of a pixel's regions, shared by its three searches (alpha, then the twist
+/// up and down), which next to singularities analyse many of the same regions: about 3 in 10
+/// enclosures at sigma = 120 were of a region already enclosed. An open-addressing table of
+/// indices into the stored enclosures, keyed by the region's bits (the regions are dyadic
+/// boxes, so equal regions have equal bits), with `None` stored where the enclosure failed.
+/// The buffers are kept per thread from one pixel to the next.
+#[derive(Default)]
+struct EnclosureCache {
+    /// `index + 1` of an entry, 0 for an empty slot; allocated on first use.
+    slots: Vec<u32>,
+    entries: Vec<(Region, Option<Enclosure>, bool)>,
+}
+
+thread_local!(static SPARE_CACHE: std::cell::Cell<Option<EnclosureCache>> = const { std::cell::Cell::new(None) });
+
+impl EnclosureCache {
+    const SLOTS: usize = 1024;
+    /// Beyond this many entries, regions are enclosed without being kept.
+    const CAPACITY: usize = Self::SLOTS / 2;
+
+    fn hash(region: &Region) -> usize {
+        let mut h = 0u64;
+        for x in region.c.iter().chain(&region.r) {
+            h = (h ^ x.to_bits()).wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(29);
+        }
+        (h >> 54) as usize
+    }
+
+    /// The slot of `region`: where it is stored, or the empty slot where it would go.
+    fn slot(&mut self, region: &Region) -> usize {
+        if self.slots.is_empty() {
+            *self = SPARE_CACHE.with(|spare| spare.take()).unwrap_or_default();
+            self.slots.resize(Self::SLOTS, 0);
+        }
+        let mut k = Self::hash(region);
+        loop {
+            match self.slots[k] {
+                0 => return k,
+                i if self.entries[i as usize - 1].0 == *region => return k,
+                _ => k = (k + 1) % Self::SLOTS,
+            }
+        }
+    }
+}
+
+impl Drop for EnclosureCache {
+    fn drop(&mut self) {
+        if self.slots.is_empty() {
+            return;
+        }
+        let mut spare = std::mem::take(self);
+        spare.slots.fill(0);
+        spare.entries.clear();
+        SPARE_CACHE.with(|cell| cell.set(Some(spare)));
+    }
 }
 
 impl PixelState {
@@ -103,6 +162,7 @@ impl PixelState {
             minus,
             solves: std::cell::Cell::new(0),
             corners: std::cell::RefCell::new(Default::default()),
+            enclosures: Default::default(),
         }
     }
 
@@ -385,6 +445,37 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
 /// fails on boxes `sqrt3` times smaller.)
 fn a_change(rn: f64, rot: f64) -> f64 {
     rn + rot + SQRT3 * rot * rot
+}
+
+/// `f` on the enclosure of `region` (and whether it has been refined), from the pixel's
+/// cache where another search has already enclosed it; `Err` where the enclosure fails.
+fn with_enclosure<T>(
+    n: &Nominal,
+    state: &PixelState,
+    region: &Region,
+    f: impl FnOnce(&mut Enclosure, &mut bool) -> Result<T, LeftAssemblyMode>,
+) -> Result<T, LeftAssemblyMode> {
+    let mut cache = state.enclosures.borrow_mut();
+    let slot = cache.slot(region);
+    let index = match cache.slots[slot] {
+        0 => {
+            // Enclosing samples the DK at the center, which does not touch the cache.
+            let fresh = enclose(n, state, region).ok();
+            if cache.entries.len() >= EnclosureCache::CAPACITY {
+                let mut refined = false;
+                return fresh.ok_or(LeftAssemblyMode).and_then(|mut e| f(&mut e, &mut refined));
+            }
+            cache.entries.push((*region, fresh, false));
+            cache.slots[slot] = cache.entries.len() as u32;
+            cache.entries.len() - 1
+        }
+        i => i as usize - 1,
+    };
+    let (_, entry, refined) = &mut cache.entries[index];
+    match entry {
+        Some(e) => f(e, refined),
+        None => Err(LeftAssemblyMode),
+    }
 }
 
 /// Replaces the norm bounds of an enclosure by bounds from the exact formulas of the second
@@ -966,11 +1057,12 @@ fn search(
             (1, None) => Err(LeftAssemblyMode),
             // Norm bounds first: they settle a region, or show it cannot hold the maximum,
             // at less than half the cost of the finer ones.
-            _ => enclose(n, state, &top_region).and_then(|mut e| match analyse(&e)? {
-                s if s.exact || done(s.upper.min(top_upper), best.lower.max(s.lower)) => Ok(s),
+            _ => with_enclosure(n, state, &top_region, |e, refined| match analyse(e)? {
+                s if *refined || s.exact || done(s.upper.min(top_upper), best.lower.max(s.lower)) => Ok(s),
                 _ => {
-                    refine(n, &mut e);
-                    analyse(&e)
+                    refine(n, e);
+                    *refined = true;
+                    analyse(e)
                 }
             }),
         };
