@@ -98,7 +98,10 @@ struct EnclosureCache {
     entries: Vec<(Region, Option<Enclosure>, bool)>,
 }
 
-thread_local!(static SPARE_CACHE: std::cell::Cell<Option<EnclosureCache>> = const { std::cell::Cell::new(None) });
+type CacheBuffers = (Vec<u32>, Vec<(Region, Option<Enclosure>, bool)>);
+// The buffers, not the cache: a cache kept here would put itself back while the thread's
+// locals are destroyed.
+thread_local!(static SPARE_CACHE: std::cell::Cell<Option<CacheBuffers>> = const { std::cell::Cell::new(None) });
 
 impl EnclosureCache {
     const SLOTS: usize = 1024;
@@ -116,7 +119,7 @@ impl EnclosureCache {
     /// The slot of `region`: where it is stored, or the empty slot where it would go.
     fn slot(&mut self, region: &Region) -> usize {
         if self.slots.is_empty() {
-            *self = SPARE_CACHE.with(|spare| spare.take()).unwrap_or_default();
+            (self.slots, self.entries) = SPARE_CACHE.with(|spare| spare.take()).unwrap_or_default();
             self.slots.resize(Self::SLOTS, 0);
         }
         let mut k = Self::hash(region);
@@ -135,10 +138,10 @@ impl Drop for EnclosureCache {
         if self.slots.is_empty() {
             return;
         }
-        let mut spare = std::mem::take(self);
-        spare.slots.fill(0);
-        spare.entries.clear();
-        SPARE_CACHE.with(|cell| cell.set(Some(spare)));
+        let (mut slots, mut entries) = (std::mem::take(&mut self.slots), std::mem::take(&mut self.entries));
+        slots.fill(0);
+        entries.clear();
+        SPARE_CACHE.with(|cell| cell.set(Some((slots, entries))));
     }
 }
 
