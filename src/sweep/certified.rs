@@ -1115,12 +1115,15 @@ fn search(
 }
 
 /// Follows `value` uphill from `start` inside the box `[-eps, eps]^3` (pattern search along
-/// the axes, clamped to the faces, halving the step until it is below 1e-7 eps): the
-/// attained lower bound of a search whose maximum was not proven at a vertex.
-fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample) -> f64) -> Search {
+/// the axes, clamped to the faces, halving the step): the attained lower bound of a search
+/// whose maximum was not proven at a vertex. With `curvature` bounding the second derivative
+/// along the axes, a point no lower than its two neighbours `h` away along an axis is within
+/// `curvature h^2` of the largest value between them, so the search stops once that is below
+/// `1e-13` of the value (and at `1e-7 eps` at the latest).
+fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample) -> f64, curvature: f64) -> Search {
     let (mut at, mut best) = (start.at, start.lower);
     let mut h = n.eps / 8.0;
-    while h > n.eps * 1e-7 {
+    while h > n.eps * 1e-7 && curvature * h * h > 1e-13 * best.abs() {
         let mut moved = false;
         for j in 0..3 {
             for dir in [1.0, -1.0] {
@@ -1225,18 +1228,28 @@ impl Certified {
         let (budget, tol) = (self.budget, self.tol);
         // Where the maximum was bounded but not proven at a point, the lower bound is improved
         // uphill, so that it is never below any sample of the box near it (the grid's, say).
-        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64| if s.converged && s.upper > s.lower { ascend(n, state, s, value) } else { s };
+        // The curvatures along the axes, from the whole box's enclosure (where there is none,
+        // the ascent runs to its finest step): `|x|'' <= |x''| + |x'|^2 / |x|` for `x = P d1`.
+        let diagonal = |h: &[[f64; 3]; 3]| h[0][0].max(h[1][1]).max(h[2][2]);
+        let alpha_curvature = |sin_alpha: f64| {
+            root.map_or(f64::INFINITY, |e| diagonal(&e.hd) + e.base.om_sup.iter().fold(0.0, |m: f64, o| m.max(o * o)) / sin_alpha)
+        };
+        let twist_curvature = root.map_or(f64::INFINITY, |e| diagonal(&e.ht));
+        let polish = |s: Search, value: &dyn Fn(&Sample) -> f64, curvature: f64| {
+            if s.converged && s.upper > s.lower { ascend(n, state, s, value, curvature) } else { s }
+        };
         let sin_alpha = |c: &Sample| c.sin_alpha;
         let a = search(n, state, root, budget, tol, f64::NEG_INFINITY, |e, r, p| alpha_step(n, state, e, r, p), sin_alpha, asin, |x: f64| x.min(FRAC_PI_2).sin())?;
-        let a = polish(a, &sin_alpha);
+        let a = polish(a, &sin_alpha, alpha_curvature(a.lower));
         let budget = budget_after(&a);
-        let twist = |sign: f64, floor: f64, budget: usize| -> Result<Search, LeftAssemblyMode> {
-            let value = move |c: &Sample| sign * c.tau();
-            let s = search(n, state, root, budget, tol, floor, |e, r, p| twist_step(n, state, e, r, sign, p), value, |x| x, |x| x)?;
-            Ok(polish(s, &value))
+        let (up, down) = (|c: &Sample| c.tau(), |c: &Sample| -c.tau());
+        let twist = |sign: f64, floor: f64, budget: usize, value: &dyn Fn(&Sample) -> f64| {
+            search(n, state, root, budget, tol, floor, |e, r, p| twist_step(n, state, e, r, sign, p), value, |x| x, |x| x)
         };
-        let plus = twist(1.0, f64::NEG_INFINITY, budget)?;
-        let minus = twist(-1.0, plus.lower, budget.min(budget_after(&plus)))?;
+        let plus = polish(twist(1.0, f64::NEG_INFINITY, budget, &up)?, &up, twist_curvature);
+        let minus = twist(-1.0, plus.lower, budget.min(budget_after(&plus)), &down)?;
+        // Twisting the other way matters only if it can beat the first way.
+        let minus = if minus.upper > plus.lower { polish(minus, &down, twist_curvature) } else { minus };
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
