@@ -663,89 +663,64 @@ impl Model {
     }
 }
 
-/// The vertices of the boxes that cover a region minus its corner cubes, as masks over the
-/// grid of per-axis values `u_j in {-1, -keep, keep, 1}` (indices 0 to 3; vertex
-/// `t0 + 4 t1 + 16 t2`), in coordinates `u_j = s_j Delta_j / r_j` oriented toward the best
-/// vertex `s`. A fixed axis contributes nothing and takes index 0 only. Index: the free axes'
-/// bit set; `[0]` for one candidate vertex (slabs `u_j <= keep`), `[1]` for two opposite
-/// ones (boxes `u_j <= keep`, `u_k >= -keep`, one per pair of free axes).
-const COVER: [[u64; 2]; 8] = {
-    let mut table = [[0u64; 2]; 8];
-    let mut free = 0;
-    while free < 8 {
-        let mut j = 0;
-        while j < 3 {
-            let mut k = 0;
-            while k < 3 {
-                if free >> j & 1 == 1 && free >> k & 1 == 1 {
-                    // Allowed indices per axis, as 4-bit sets.
-                    let mut sets = [0b1001u8; 3];
-                    let mut l = 0;
-                    while l < 3 {
-                        if free >> l & 1 == 0 {
-                            sets[l] = 0b0001;
+/// The points, as per-axis indices into `u = [-1, -keep, keep, 1]`, at which a convex
+/// function is largest over a region minus its corner cube `u_j > keep` (all `j`) at the
+/// candidate vertex `u = 1`, and with both corners also minus `u_j < -keep` at the opposite
+/// one. Coordinates `u_j = s_j Delta_j / r_j` are oriented toward the best vertex `s`; fixed
+/// axes (`free` clear) take index 0 and contribute nothing (their `r_j = 0`). The convex hull
+/// of what is left is the box with those corners cut off flat, so its vertices are the box's
+/// other vertices and, at each cut corner, the points one axis in from it (`u_j = keep`, the
+/// others at 1): at most 12 points for three free axes, against the 64 of the grid of boxes
+/// covering the rest. Where the function is even (both corners cut) one point of each pair
+/// `u`, `-u` will do. Tabled by `[mode][free]`: mode 0 for one corner, 1 for both, 2 for
+/// both and even.
+const TRUNCATED_BOX: [[([[u8; 3]; 12], usize); 8]; 3] = {
+    let mut table = [[([[0u8; 3]; 12], 0usize); 8]; 3];
+    let mut mode = 0;
+    while mode < 3 {
+        let (both, half) = (mode >= 1, mode == 2);
+        let mut free = 0u32;
+        while free < 8 {
+            let (mut points, mut count) = ([[0u8; 3]; 12], 0);
+            let mut bits = 0u32;
+            while bits < 8 {
+                if bits & !free == 0 && bits != free && !(both && bits == 0) && !(half && bits > free ^ bits) {
+                    let mut j = 0;
+                    while j < 3 {
+                        points[count][j] = if bits >> j & 1 == 1 { 3 } else { 0 };
+                        j += 1;
+                    }
+                    count += 1;
+                }
+                bits += 1;
+            }
+            // Cut corners: one axis in from the candidate vertex (and from the opposite one).
+            let mut side = 0;
+            while side < 2 {
+                if side == 0 || (both && !half) {
+                    let (outer, inner) = if side == 0 { (3, 2) } else { (0, 1) };
+                    let mut j = 0;
+                    while j < 3 {
+                        if free >> j & 1 == 1 {
+                            let mut k = 0;
+                            while k < 3 {
+                                points[count][k] = if k == j { inner } else if free >> k & 1 == 1 { outer } else { 0 };
+                                k += 1;
+                            }
+                            count += 1;
                         }
-                        l += 1;
+                        j += 1;
                     }
-                    let mut slab = sets;
-                    slab[j] = 0b0101;
-                    if j == k {
-                        table[free][0] |= vertices(slab);
-                        sets[j] = 0b0110;
-                    } else {
-                        sets[j] = 0b0101;
-                        sets[k] = 0b1010;
-                    }
-                    table[free][1] |= vertices(sets);
                 }
-                k += 1;
+                side += 1;
             }
-            j += 1;
+            table[mode][free as usize] = (points, count);
+            free += 1;
         }
-        free += 1;
+        mode += 1;
     }
     table
 };
-
-/// `COVER[free][1]` with one vertex of each opposite pair `u`, `-u` (index `t_j -> 3 - t_j` on
-/// the free axes): where the model is odd (`x_c` folded into the remainder) its norm is even.
-const COVER_HALF: [u64; 8] = {
-    let mut table = [0u64; 8];
-    let mut free = 0;
-    while free < 8 {
-        let mut t = 0;
-        while t < 64 {
-            if COVER[free][1] >> t & 1 == 1 {
-                let mut mirror = 0;
-                let mut j = 0;
-                while j < 3 {
-                    let tj = t >> (2 * j) & 3;
-                    let mj = if free >> j & 1 == 1 { 3 - tj } else { tj };
-                    mirror |= mj << (2 * j);
-                    j += 1;
-                }
-                if t <= mirror {
-                    table[free] |= 1 << t;
-                }
-            }
-            t += 1;
-        }
-        free += 1;
-    }
-    table
-};
-
-const fn vertices(sets: [u8; 3]) -> u64 {
-    let mut mask = 0u64;
-    let mut t = 0;
-    while t < 64 {
-        if sets[0] >> (t & 3) & 1 == 1 && sets[1] >> (t >> 2 & 3) & 1 == 1 && sets[2] >> (t >> 4) & 1 == 1 {
-            mask |= 1 << t;
-        }
-        t += 1;
-    }
-    mask
-}
 
 /// `sin alpha` on a region; where its bound is at most `prune` (the region cannot hold a
 /// maximum the search still needs) only that bound is returned.
@@ -801,10 +776,10 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             xi > need[j]
         })
     };
-    // Whether the linear model plus the remainder stays below `value` on the boxes whose
-    // vertices are `mask` (the model's norm is largest at a vertex of each), with `center`
-    // the model's value at the region's center and `slack` added to the remainder.
-    let below = |mask: u64, keep: f64, value: f64, center: Vector3<f64>, slack: f64| {
+    // Whether the linear model plus the remainder stays below `value` on the region minus its
+    // corner cubes (see `TRUNCATED_BOX`), with `center` the model's value at the
+    // region's center and `slack` added to the remainder.
+    let below = |keep: f64, both: bool, half: bool, value: f64, center: Vector3<f64>, slack: f64| {
         let room = value * (1.0 - MARGIN) - rem - slack;
         if !(room > 0.0) {
             return false;
@@ -817,15 +792,8 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
                 a[j][t] = mm[j] * (best_s[j] * r[j] * u[t]);
             }
         }
-        let mut m = mask;
-        while m != 0 {
-            let t = m.trailing_zeros() as usize;
-            m &= m - 1;
-            if !((center + a[0][t & 3] + a[1][t >> 2 & 3] + a[2][t >> 4]).norm_squared() < room2) {
-                return false;
-            }
-        }
-        true
+        let (points, count) = &TRUNCATED_BOX[both as usize + half as usize][free_bits];
+        points[..*count].iter().all(|t| (center + a[0][t[0] as usize] + a[1][t[1] as usize] + a[2][t[2] as usize]).norm_squared() < room2)
     };
     let opposite = best_s.map(|x| -x);
     // Around the nominal (x_c = 0 to rounding) the opposite vertex ties: one candidate cannot do.
@@ -836,7 +804,7 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             continue;
         }
         let keep = 1.0 - lambda;
-        if !symmetric && below(COVER[free_bits][0], keep, step.lower, xc, 0.0) {
+        if !symmetric && below(keep, false, false, step.lower, xc, 0.0) {
             step.upper = step.lower;
             step.exact = true;
             return Ok(step);
@@ -851,9 +819,9 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
         // Around the nominal the model is odd up to x_c: half the vertices do.
         let top = step.lower.max(o.sin_alpha);
         let rest = if symmetric {
-            below(COVER_HALF[free_bits], keep, top, Vector3::zeros(), xc.norm())
+            below(keep, true, true, top, Vector3::zeros(), xc.norm())
         } else {
-            below(COVER[free_bits][1], keep, top, xc, 0.0)
+            below(keep, true, false, top, xc, 0.0)
         };
         if rest {
             if o.sin_alpha > step.lower {
@@ -1377,6 +1345,49 @@ mod tests {
         let (fine, ratio) = (median(&mut fine_excess), median(&mut ratio));
         assert!(fine <= 1.0, "median excess of the fine bounds {fine}");
         assert!(ratio >= 10.0, "median ratio of crude to fine excess {ratio}");
+    }
+
+    #[test]
+    fn truncated_box_vertices_bound_convex_functions_on_the_rest_of_the_box() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let keep = 0.6;
+        let u = [-1.0, -keep, keep, 1.0];
+        for mode in 0..3 {
+            // With no free axis the region is its vertex, and nothing is left.
+            for free in 1..8usize {
+                for _ in 0..20 {
+                    // |c + M u|, convex; even for mode 2.
+                    let m: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| uniform()));
+                    let c: [f64; 3] = if mode == 2 { [0.0; 3] } else { std::array::from_fn(|_| uniform()) };
+                    let f = |p: [f64; 3]| (0..3).map(|i| (c[i] + (0..3).map(|j| m[i][j] * p[j]).sum::<f64>()).powi(2)).sum::<f64>();
+                    let (points, count) = &TRUNCATED_BOX[mode][free];
+                    // Fixed axes contribute nothing: their coordinate is 0.
+                    let at = |t: &[u8; 3]| std::array::from_fn(|j| if free >> j & 1 == 1 { u[t[j] as usize] } else { 0.0 });
+                    let top = points[..*count].iter().map(|t| f(at(t))).fold(0.0, f64::max);
+                    let mut checked = 0;
+                    while checked < 200 {
+                        let p: [f64; 3] = std::array::from_fn(|j| if free >> j & 1 == 1 { uniform() } else { 0.0 });
+                        let in_cut = |sign: f64| (0..3).filter(|j| free >> j & 1 == 1).all(|j| sign * p[j] > keep);
+                        if in_cut(1.0) || (mode >= 1 && in_cut(-1.0)) {
+                            continue;
+                        }
+                        assert!(f(p) <= top * (1.0 + 1e-12), "mode {mode} free {free:03b}: {p:?}");
+                        checked += 1;
+                    }
+                    // Every listed point lies in the region that is left.
+                    for t in &points[..*count] {
+                        let cut = |outer: u8| (0..3).filter(|j| free >> j & 1 == 1).all(|j| t[j] == outer);
+                        assert!(!cut(3) && !(mode >= 1 && cut(0)), "mode {mode} free {free:03b}: {t:?} is a cut corner");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
