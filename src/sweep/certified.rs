@@ -95,10 +95,19 @@ struct PixelState {
 struct EnclosureCache {
     /// `index + 1` of an entry, 0 for an empty slot; allocated on first use.
     slots: Vec<u32>,
-    entries: Vec<(Region, Option<Enclosure>, bool)>,
+    entries: Vec<CacheEntry>,
 }
 
-type CacheBuffers = (Vec<u32>, Vec<(Region, Option<Enclosure>, bool)>);
+/// A region, its enclosure (`None` where that failed), whether it has been refined, and its
+/// slot (cleared alone when the pixel is done).
+struct CacheEntry {
+    region: Region,
+    enclosure: Option<Enclosure>,
+    refined: bool,
+    slot: usize,
+}
+
+type CacheBuffers = (Vec<u32>, Vec<CacheEntry>);
 // The buffers, not the cache: a cache kept here would put itself back while the thread's
 // locals are destroyed.
 thread_local!(static SPARE_CACHE: std::cell::Cell<Option<CacheBuffers>> = const { std::cell::Cell::new(None) });
@@ -126,7 +135,7 @@ impl EnclosureCache {
         loop {
             match self.slots[k] {
                 0 => return k,
-                i if self.entries[i as usize - 1].0 == *region => return k,
+                i if self.entries[i as usize - 1].region == *region => return k,
                 _ => k = (k + 1) % Self::SLOTS,
             }
         }
@@ -139,8 +148,9 @@ impl Drop for EnclosureCache {
             return;
         }
         let (mut slots, mut entries) = (std::mem::take(&mut self.slots), std::mem::take(&mut self.entries));
-        slots.fill(0);
-        entries.clear();
+        for entry in entries.drain(..) {
+            slots[entry.slot] = 0;
+        }
         SPARE_CACHE.with(|cell| cell.set(Some((slots, entries))));
     }
 }
@@ -468,14 +478,14 @@ fn with_enclosure<T>(
                 let mut refined = false;
                 return fresh.ok_or(LeftAssemblyMode).and_then(|mut e| f(&mut e, &mut refined));
             }
-            cache.entries.push((*region, fresh, false));
+            cache.entries.push(CacheEntry { region: *region, enclosure: fresh, refined: false, slot });
             cache.slots[slot] = cache.entries.len() as u32;
             cache.entries.len() - 1
         }
         i => i as usize - 1,
     };
-    let (_, entry, refined) = &mut cache.entries[index];
-    match entry {
+    let CacheEntry { enclosure, refined, .. } = &mut cache.entries[index];
+    match enclosure {
         Some(e) => f(e, refined),
         None => Err(LeftAssemblyMode),
     }
@@ -859,9 +869,9 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     }
     // Axes along which the function is monotone on the region: the maximum is on that face.
     let mut reduced = *region;
-    for (j, g) in grad.iter().enumerate() {
-        if region.r[j] > 0.0 && g.abs() > variation(&e.ht, &r, j) * (1.0 + MARGIN) {
-            reduced.c[j] += g.signum() * region.r[j];
+    for (j, monotone) in twist_monotone(e, region).into_iter().enumerate() {
+        if monotone {
+            reduced.c[j] += grad[j].signum() * region.r[j];
             reduced.r[j] = 0.0;
         }
     }
@@ -871,6 +881,12 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     let exact = reduced.r == [0.0; 3];
     let model = (!exact).then(|| Model { c: region.c, rem, kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } });
     Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced, model })
+}
+
+/// The free axes of `region` along which the twist is monotone: where `d tau / d delta_j`
+/// is farther from zero at the center than it varies on the region.
+fn twist_monotone(e: &Enclosure, region: &Region) -> [bool; 3] {
+    std::array::from_fn(|j| region.r[j] > 0.0 && e.grad_tau[j].abs() > variation(&e.ht, &region.r, j) * (1.0 + MARGIN))
 }
 
 /// A region waiting in the branch and bound, ordered by its parent's upper bound: the
@@ -1166,13 +1182,18 @@ impl Maximizer for Certified {
 /// maximum is proven at a vertex.
 fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
     let full = Region::whole(n.eps);
-    let none = f64::NEG_INFINITY;
-    let a = alpha_step(n, state, e, &full, none).ok().filter(|s| s.exact)?;
-    let plus = twist_step(n, state, e, &full, 1.0, none).ok().filter(|s| s.exact)?;
-    let minus = twist_step(n, state, e, &full, -1.0, none).ok().filter(|s| s.exact)?;
-    let beta = if minus.lower > plus.lower { minus } else { plus };
+    let a = alpha_step(n, state, e, &full, f64::NEG_INFINITY).ok().filter(|s| s.exact)?;
+    // The twist both ways at once: monotone along every axis, it is largest at the vertex its
+    // gradient points to and smallest at the opposite one.
+    if !twist_monotone(e, &full).iter().all(|&m| m) {
+        return None;
+    }
+    let up: [f64; 3] = e.grad_tau.map(|g| g.signum() * n.eps);
+    let down = up.map(|d| -d);
+    let (plus, minus) = (sample(n, state, up).ok()?.tau(), -sample(n, state, down).ok()?.tau());
+    let beta = if minus > plus { (minus, down) } else { (plus, up) };
     let alpha = sample(n, state, a.at).ok()?.alpha();
-    Some(pixel_max(n, state, (alpha, a.at, alpha), (beta.lower, beta.at, beta.lower), true))
+    Some(pixel_max(n, state, (alpha, a.at, alpha), (beta.0, beta.1, beta.0), true))
 }
 
 /// The pixel's result from each measure's `(value, offsets, upper)`, radians.
