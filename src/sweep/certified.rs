@@ -56,6 +56,9 @@ const SQRT3: f64 = 1.732_050_807_568_877_2;
 const MARGIN: f64 = 1e-9;
 /// See [`search`]: the bound-to-value ratio below which a search keeps its whole budget.
 const STALL: f64 = 3.0;
+/// See [`search`]: the relative excess of the norm bounds over the attained value beyond
+/// which a region is split rather than refined.
+const REFINE_WITHIN: f64 = 0.1;
 
 /// `--method certified`: proven maxima to a relative tolerance.
 #[derive(Clone, Copy, Debug)]
@@ -1043,9 +1046,12 @@ fn search(
             (1, Some(e)) => analyse(e),
             (1, None) => Err(LeftAssemblyMode),
             // Norm bounds first: they settle a region, or show it cannot hold the maximum,
-            // at less than half the cost of the finer ones.
+            // at less than half the cost of the finer ones. Where they are more than a tenth
+            // above what is attained, the finer ones rarely settle it either (at sigma = 120,
+            // 155 of 7,063 such regions), and the region is split.
             _ => with_enclosure(n, state, &top_region, |e, refined| match analyse(e)? {
                 s if *refined || s.exact || done(s.upper.min(top_upper), best.lower.max(s.lower)) => Ok(s),
+                s if s.upper.min(top_upper) - best.lower.max(s.lower).max(floor) > REFINE_WITHIN * best.lower.max(s.lower).max(floor).abs() => Ok(s),
                 _ => {
                     refine(n, e);
                     *refined = true;
@@ -1182,7 +1188,10 @@ impl Maximizer for Certified {
 /// maximum is proven at a vertex.
 fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
     let full = Region::whole(n.eps);
-    let a = alpha_step(n, state, e, &full, f64::NEG_INFINITY).ok().filter(|s| s.exact)?;
+    let at = match alpha_step(n, state, e, &full, f64::NEG_INFINITY) {
+        Ok(s) if s.exact => s.at,
+        _ => return None,
+    };
     // The twist both ways at once: monotone along every axis, it is largest at the vertex its
     // gradient points to and smallest at the opposite one.
     if !twist_monotone(e, &full).iter().all(|&m| m) {
@@ -1192,8 +1201,8 @@ fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
     let down = up.map(|d| -d);
     let (plus, minus) = (sample(n, state, up).ok()?.tau(), -sample(n, state, down).ok()?.tau());
     let beta = if minus > plus { (minus, down) } else { (plus, up) };
-    let alpha = sample(n, state, a.at).ok()?.alpha();
-    Some(pixel_max(n, state, (alpha, a.at, alpha), (beta.0, beta.1, beta.0), true))
+    let alpha = sample(n, state, at).ok()?.alpha();
+    Some(pixel_max(n, state, (alpha, at, alpha), (beta.0, beta.1, beta.0), true))
 }
 
 /// The pixel's result from each measure's `(value, offsets, upper)`, radians.
