@@ -6,13 +6,14 @@
 //!
 //! 1. **Enclosures of the kinematics on a region.** At `c`, `A` and `J = A^-1 B` are
 //!    computed exactly. With `a0 >= |A(c)^-1|_2`, every configuration of the region (on the
-//!    branch of the DK continuous from `c`) has `|A^-1| <= a = a0 / (1 - a0 (|r| + Psi + sqrt3 Psi^2))`,
-//!    where `Psi = 2 a0 |r|` bounds the rotation away from `R(c)`: along any segment from `c`
-//!    the rotation moves at most `a |r| < Psi`, so it never reaches `Psi` (a continuation
-//!    argument). The same argument keeps every `B_ii` away from zero, so the region holds no
-//!    singularity and the sign-matched closed-form DK is that branch; the region is also
-//!    required to stay within 90 deg of the nominal, where `sin alpha` grows with alpha. The
-//!    rotation away from `R(c)` is then at most `a |r|`, which puts every `w_i`, `v_i`, `A^-1`, `B` and
+//!    branch of the DK continuous from `c`) has `|A^-1| <= a = a0 / (1 - a0 (|r| + Psi + sqrt3 Psi^2))`
+//!    (see `a_change`), where `Psi = 2 a0 |B r|` bounds the rotation away from `R(c)`: along
+//!    any segment from `c` the rotation moves at most `a |B r| < Psi`, so it never reaches
+//!    `Psi` (a continuation argument). The same argument keeps every `B_ii` away from zero,
+//!    so the region holds no singularity and the sign-matched closed-form DK is that branch;
+//!    the region is also required to stay within 90 deg of the nominal, where `sin alpha`
+//!    grows with alpha. The rotation away from `R(c)` is then at most `rot = a |B r|`, which
+//!    puts every `w_i`, `v_i`, `A^-1`, `B` and
 //!    `omega_j = J e_j` of the region in a ball around its value at `c`; the exact formulas of
 //!    the second derivatives of the camera axis `d1` and of the twist angle `tau`
 //!    (`beta = |tau|`), evaluated in ball arithmetic, bound them per pair of joints on the
@@ -32,15 +33,19 @@
 //!    and the problem loses a dimension; with every axis fixed the maximum is attained at a
 //!    vertex, exactly. For alpha, corner cubes at the best vertex (and, around the nominal,
 //!    the opposite one, which ties to first order) on which `|P d1|` is monotone along every
-//!    axis, and boxes covering the rest of the region all below the vertex value, give the same;
-//!    failing that, an axis along which `|P d1|` is monotone on the whole region is fixed at
-//!    that face, as for the torsion.
+//!    axis, and the rest of the region below the vertex value (the model's norm is convex:
+//!    it is checked at the vertices of the region with those cubes cut off, `TRUNCATED_BOX`),
+//!    give the same; failing that, an axis along which `|P d1|` is monotone on the whole
+//!    region is fixed at that face, as for the torsion.
 //! 4. **Branch and bound.** Otherwise the region is bisected along its free axes, best upper
-//!    bound first, until `upper - lower <= tol * lower` or the budget runs out. A region whose
-//!    bound is already within `tol` of the value attained elsewhere keeps that bound, with no
-//!    sample and no exactness test; a search still at three times its attained value after
-//!    a sixteenth of its budget gives up (next to a singularity the rest would be spent in
-//!    vain).
+//!    bound first, until `upper - lower <= tol * lower` or the budget runs out. Each child
+//!    is first bounded by its parent's model (`Model`), which most often shows it below what
+//!    is attained before it is enclosed; the enclosures are shared by the pixel's three
+//!    searches. A region whose bound is already within `tol` of the value attained elsewhere
+//!    keeps that bound, with no sample and no exactness test; a search still at three times
+//!    its attained value after a sixteenth of its budget gives up, as does one that could
+//!    enclose neither the box nor any of its halves (next to a singularity the rest would be
+//!    spent in vain).
 //!
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
@@ -999,7 +1004,7 @@ fn search(
     let mut best = Search { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false };
     let mut open = Queue::new();
     open.push(f64::INFINITY, full);
-    let mut analysed = 0;
+    let (mut analysed, mut enclosed) = (0, 0);
     // `to_rad(upper) <= to_rad(attained) (1 + tol)`, with the threshold and its image under
     // `from_rad` kept for the last attained value: `to_rad` (an arcsine for alpha) is then
     // evaluated only for bounds within MARGIN of the threshold.
@@ -1030,8 +1035,9 @@ fn search(
     while let Some((top_upper, top_index, top_region)) = open.pop() {
         // A search that has not brought its bound within a factor STALL of what it attained
         // after a sixteenth of its budget is next to a singularity: the rest would be spent
-        // in vain, so it stops there.
-        let stalled = analysed == budget / 16 && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)));
+        // in vain, so it stops there; so does one that could enclose neither the box nor any
+        // of its eight halves.
+        let stalled = (analysed == budget / 16 && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)))) || (analysed == 9 && enclosed == 0);
         if done(top_upper, best.lower) || analysed >= budget || stalled {
             open.restore(top_upper, top_index);
             break;
@@ -1061,6 +1067,7 @@ fn search(
         };
         match result {
             Ok(s) => {
+                enclosed += 1;
                 if s.lower > best.lower {
                     best.lower = s.lower;
                     best.at = s.at;
