@@ -22,7 +22,7 @@
 //!    second derivatives is, at the median, a third (`d1`) and two thirds (`tau`) of the largest
 //!    one, against 12 and 24 times it for norm bounds alone (`|omega_j|`, `|A^-1|`). Those
 //!    are tried first on every region (`enclose`) and refined only where they settle nothing
-//!    (`refine`): they cost 1.7k instructions per enclosure, the refinement 2k more
+//!    (`refine`): they cost 1.6k instructions per enclosure, the refinement 2.4k more
 //!    (counted with callgrind).
 //! 2. **Linear model plus remainder.** `sin alpha = |P d1|` (`P` projects normal to `d0`) and
 //!    `tau` equal their first-order Taylor models up to `sum_jk Hd_jk r_j r_k / 2` (resp.
