@@ -114,11 +114,18 @@ pub fn camera_axis() -> SymmetryAxis {
 /// assert_relative_eq!(home, nalgebra::Rotation3::identity(), epsilon = 1e-15);
 /// ```
 pub fn orientation_from_tt(tt: TiltTorsion) -> Rotation3<f64> {
+    orientation_from_tt_sines(tt, tt.phi.sin_cos(), tt.theta.sin_cos())
+}
+
+/// [`orientation_from_tt`] with `phi.sin_cos()` and `theta.sin_cos()` given: the sweep
+/// computes those once per pixel for all its slices.
+pub(crate) fn orientation_from_tt_sines(tt: TiltTorsion, phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Rotation3<f64> {
     // R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - phi - sigma0): one product less, and
     // the sweep calls this once per pixel.
     let q = tt_frame();
     let shifted = TiltTorsion { sigma: tt.sigma - SIGMA0, ..tt };
-    Rotation3::from_matrix_unchecked(q.matrix() * shifted.rotation().matrix() * q.matrix().transpose())
+    let r = TiltTorsion::rotation_from_sines(phi_sin_cos, theta_sin_cos, (shifted.sigma - shifted.phi).sin_cos());
+    Rotation3::from_matrix_unchecked(q.matrix() * r.matrix() * q.matrix().transpose())
 }
 
 /// T&T angles of a platform orientation: those of `R_TT = Q^T R Q Rz(sigma0)`.

@@ -17,7 +17,7 @@ pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, Pixel
 pub use raster::Raster;
 pub use stats::SliceStats;
 
-use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_tt};
+use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_tt, orientation_from_tt_sines};
 use crate::tilt_torsion::TiltTorsion;
 use rayon::prelude::*;
 
@@ -118,11 +118,54 @@ impl Slice {
     }
 }
 
+static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> = std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
+
 /// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
 /// `None` where the pose itself is singular (its IK is undefined).
 pub fn nominal_at(tt: TiltTorsion, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-    static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> = std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
     Nominal::new(&orientation_from_tt(tt), eps, mode.signs(), &AXIS)
+}
+
+/// A pixel's `(phi, theta)` with their sines and cosines, the same in every slice.
+#[derive(Clone, Copy, Debug)]
+struct PixelAngles {
+    phi: f64,
+    theta: f64,
+    phi_sin_cos: (f64, f64),
+    theta_sin_cos: (f64, f64),
+}
+
+impl PixelAngles {
+    /// [`nominal_at`] for this pixel at torsion `sigma`, to the bit.
+    fn nominal(&self, sigma: f64, eps: f64, mode: WorkingMode) -> Option<Nominal> {
+        let r = orientation_from_tt_sines(TiltTorsion::new(self.phi, self.theta, sigma), self.phi_sin_cos, self.theta_sin_cos);
+        Nominal::new(&r, eps, mode.signs(), &AXIS)
+    }
+}
+
+/// The angles of every pixel of `raster` (`None` outside the disc), computed once for all
+/// the slices of a sweep: the last raster's table is kept. (An arctangent and two sines per
+/// pixel, about 7 % of a certified pixel.)
+fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
+    type Table = std::sync::Arc<Vec<Option<PixelAngles>>>;
+    static LAST: std::sync::Mutex<Option<(Raster, Table)>> = std::sync::Mutex::new(None);
+    let last = || LAST.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((r, table)) = last().as_ref()
+        && *r == raster
+    {
+        return table.clone();
+    }
+    // Computed without the lock: a rayon worker waiting in this loop may run another sweep.
+    let table: Table = std::sync::Arc::new(
+        (0..raster.len())
+            .into_par_iter()
+            .map(|index| {
+                raster.phi_theta_at(index).map(|(phi, theta)| PixelAngles { phi, theta, phi_sin_cos: phi.sin_cos(), theta_sin_cos: theta.sin_cos() })
+            })
+            .collect(),
+    );
+    *last() = Some((raster, table.clone()));
+    table
 }
 
 /// Computes the slice of torsion `sigma_deg` (degrees) with `method`, calling `progress(n)` as pixels complete (from any
@@ -135,14 +178,15 @@ pub fn sweep_slice(
 ) -> Slice {
     let raster = params.raster;
     let sigma = sigma_deg.to_radians();
+    let angles = pixel_angles(raster);
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
         .with_min_len(8)
         .map(|index| {
-            let pixel = match raster.phi_theta_at(index) {
+            let pixel = match &angles[index] {
                 None => Pixel::Outside,
-                Some((phi, theta)) => {
-                    match nominal_at(TiltTorsion::new(phi, theta, sigma), params.eps, params.mode) {
+                Some(pixel) => {
+                    match pixel.nominal(sigma, params.eps, params.mode) {
                         None => Pixel::Singular,
                         Some(nominal) => match method.maximize(&nominal) {
                             Ok(m) => Pixel::Valid(m),
