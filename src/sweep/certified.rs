@@ -1312,6 +1312,52 @@ mod tests {
     }
 
     #[test]
+    fn the_continuation_bounds_hold_on_regions_near_their_limit() {
+        // Regions up to 64 times the box, where the continuation is tight: every sampled
+        // configuration must stay within the rotation bound of the center's, keep its B_ii
+        // signs, and have an inverse of A within its radius of the center's.
+        let mut rng_state = 0x0123_4567_89ab_cdefu64;
+        let mut uniform = move || {
+            rng_state ^= rng_state << 13;
+            rng_state ^= rng_state >> 7;
+            rng_state ^= rng_state << 17;
+            (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut checked, mut tight) = (0, 0);
+        for n in nominals() {
+            let state = PixelState::new(&n);
+            for scale in [1.0, 4.0, 16.0, 64.0] {
+                let region = Region { c: [0.0; 3], r: [scale * n.eps; 3] };
+                let Ok(e) = enclose(&n, &state, &region) else { continue };
+                let a_of = |c: &Config| Matrix3::from_rows(&[0, 1, 2].map(|i| c.w[i].cross(&c.v[i]).transpose()));
+                let b_of = |c: &Config| Vector3::from_fn(|i, _| base_axis(i).cross(&c.w[i]).dot(&c.v[i]));
+                let b0 = b_of(&e.center);
+                let mut worst: f64 = 0.0;
+                for _ in 0..20 {
+                    let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * region.r[j]);
+                    let c = solve(&n, &state, d).expect("no singularity in an enclosed region");
+                    let trace: f64 = (0..3).map(|i| c.v[i].dot(&e.center.v[i])).sum();
+                    let angle = ((trace - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
+                    assert!(angle <= e.base.rot * (1.0 + 1e-9) + 1e-12, "rotation {angle:e} above {:e}", e.base.rot);
+                    let b = b_of(&c);
+                    assert!((0..3).all(|i| b[i] * b0[i] > 0.0), "B changed sign");
+                    let inv = a_of(&c).try_inverse().expect("regular");
+                    let change = (inv - e.base.inv).singular_values().max();
+                    assert!(change <= e.base.rho_inv * (1.0 + 1e-9), "|A^-1 - A(c)^-1| = {change:e} above {:e}", e.base.rho_inv);
+                    worst = worst.max(change / e.base.rho_inv);
+                    checked += 1;
+                }
+                if worst > 0.1 {
+                    tight += 1;
+                }
+            }
+        }
+        assert!(checked > 2000, "only {checked} points checked");
+        // The bounds are not vacuous: some regions come within a tenth of them.
+        assert!(tight > 0, "no region came within a tenth of its bound");
+    }
+
+    #[test]
     fn second_derivative_bounds_hold_on_their_regions() {
         let mut checked = 0;
         let mut rng_state = 0x9e37_79b9_7f4a_7c15u64;
