@@ -42,8 +42,9 @@ fn default_sweep_grid_n11(bencher: divan::Bencher) {
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Grid { samples: 11 }));
 }
 
-/// The default sweep on the 8 corners only.
-#[divan::bench(sample_count = 5, sample_size = 1)]
+/// The default sweep on the 8 corners only. (15 samples: on this shared 2-core machine
+/// single runs of a 0.1 s sweep vary by 20 % and more.)
+#[divan::bench(sample_count = 15, sample_size = 1)]
 fn default_sweep_corners(bencher: divan::Bencher) {
     let p = params(181);
     let evaluations = run(&p, &Corners);
@@ -52,7 +53,7 @@ fn default_sweep_corners(bencher: divan::Bencher) {
 
 /// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's),
 /// with the default budget of 256 regions per measure and pixel, and with 16.
-#[divan::bench(sample_count = 5, sample_size = 1, args = [256, 16])]
+#[divan::bench(sample_count = 15, sample_size = 1, args = [256, 16])]
 fn default_sweep_certified(bencher: divan::Bencher, budget: usize) {
     let p = params(181);
     let m = rotacc::sweep::Certified { budget, ..rotacc::sweep::Certified::default() };

@@ -110,9 +110,9 @@ fn near_singularities_pixels_are_flagged_not_certified() {
 fn most_pixels_are_settled_exactly_without_bisection() {
     // The fast path: the whole box's certificates close both measures at once (2 to 4 DK
     // solves). Losing it would not change any value, only the speed: this guards it. On the
-    // default raster 99.7 % of sigma = 60 and 79 % of sigma = 120 are settled so.
+    // default raster 99.8 % of sigma = 60 and 83.5 % of sigma = 120 are settled so.
     let p = params(41, 0.01);
-    for (sigma_deg, share) in [(60.0, 0.95), (120.0, 0.70)] {
+    for (sigma_deg, share) in [(60.0, 0.95), (120.0, 0.80)] {
         let (mut both, mut total) = (0, 0);
         for i in 0..p.raster.len() {
             let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
