@@ -1300,6 +1300,17 @@ mod tests {
         (hd, ht)
     }
 
+    /// A reproducible sampler of `[-1, 1)` (xorshift64 from `seed`).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
     /// Nominal poses of two slices, the second crossed by the C- singularity curves.
     fn nominals() -> Vec<Nominal> {
         let raster = Raster { pixels: 15, theta_max: 90f64.to_radians() };
@@ -1316,13 +1327,7 @@ mod tests {
         // Regions up to 64 times the box, where the continuation is tight: every sampled
         // configuration must stay within the rotation bound of the center's, keep its B_ii
         // signs, and have an inverse of A within its radius of the center's.
-        let mut rng_state = 0x0123_4567_89ab_cdefu64;
-        let mut uniform = move || {
-            rng_state ^= rng_state << 13;
-            rng_state ^= rng_state >> 7;
-            rng_state ^= rng_state << 17;
-            (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut random = uniform(0x0123_4567_89ab_cdefu64);
         let (mut checked, mut tight) = (0, 0);
         for n in nominals() {
             let state = PixelState::new(&n);
@@ -1334,7 +1339,7 @@ mod tests {
                 let b0 = b_of(&e.center);
                 let mut worst: f64 = 0.0;
                 for _ in 0..20 {
-                    let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * region.r[j]);
+                    let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + random() * region.r[j]);
                     let c = solve(&n, &state, d).expect("no singularity in an enclosed region");
                     let trace: f64 = (0..3).map(|i| c.v[i].dot(&e.center.v[i])).sum();
                     let angle = ((trace - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
@@ -1360,13 +1365,7 @@ mod tests {
     #[test]
     fn second_derivative_bounds_hold_on_their_regions() {
         let mut checked = 0;
-        let mut rng_state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = move || {
-            rng_state ^= rng_state << 13;
-            rng_state ^= rng_state >> 7;
-            rng_state ^= rng_state << 17;
-            (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut random = uniform(0x9e37_79b9_7f4a_7c15u64);
         for n in nominals() {
             let state = PixelState::new(&n);
             let eps = n.eps;
@@ -1379,7 +1378,7 @@ mod tests {
                     }
                     let h = 1e-3 * eps;
                     for _ in 0..3 {
-                        let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + uniform() * (region.r[j] - h));
+                        let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + random() * (region.r[j] - h));
                         let (hd, ht) = second_differences(&n, &state, d, h);
                         for j in 0..3 {
                             for k in 0..3 {
@@ -1432,13 +1431,7 @@ mod tests {
 
     #[test]
     fn truncated_box_vertices_bound_convex_functions_on_the_rest_of_the_box() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut random = uniform(0x2545_f491_4f6c_dd1du64);
         let keep = 0.6;
         let u = [-1.0, -keep, keep, 1.0];
         for mode in 0..3 {
@@ -1446,8 +1439,8 @@ mod tests {
             for free in 1..8usize {
                 for _ in 0..20 {
                     // |c + M u|, convex; even for mode 2.
-                    let m: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| uniform()));
-                    let c: [f64; 3] = if mode == 2 { [0.0; 3] } else { std::array::from_fn(|_| uniform()) };
+                    let m: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| random()));
+                    let c: [f64; 3] = if mode == 2 { [0.0; 3] } else { std::array::from_fn(|_| random()) };
                     let f = |p: [f64; 3]| (0..3).map(|i| (c[i] + (0..3).map(|j| m[i][j] * p[j]).sum::<f64>()).powi(2)).sum::<f64>();
                     let (points, count) = &TRUNCATED_BOX[mode][free];
                     // Fixed axes contribute nothing: their coordinate is 0.
@@ -1455,7 +1448,7 @@ mod tests {
                     let top = points[..*count].iter().map(|t| f(at(t))).fold(0.0, f64::max);
                     let mut checked = 0;
                     while checked < 200 {
-                        let p: [f64; 3] = std::array::from_fn(|j| if free >> j & 1 == 1 { uniform() } else { 0.0 });
+                        let p: [f64; 3] = std::array::from_fn(|j| if free >> j & 1 == 1 { random() } else { 0.0 });
                         let in_cut = |sign: f64| (0..3).filter(|j| free >> j & 1 == 1).all(|j| sign * p[j] > keep);
                         if in_cut(1.0) || (mode >= 1 && in_cut(-1.0)) {
                             continue;
