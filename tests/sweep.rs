@@ -172,3 +172,26 @@ fn singular_pixels_are_nan_and_counted_never_numbers() {
     assert_eq!(stats.pixels.valid + stats.pixels.singular + stats.pixels.outside, 181 * 181);
     assert_eq!(alpha.iter().filter(|a| a.is_finite()).count(), stats.pixels.valid);
 }
+
+#[test]
+fn the_sweeps_nominal_poses_are_nominal_at_to_the_bit() {
+    // The sweep keeps each raster's angles and sines for all its slices; every pixel must
+    // still be the pose `nominal_at` gives, to the bit, whichever raster came before.
+    use rotacc::sweep::{Certified, nominal_at};
+    for pixels in [21, 15, 21] {
+        let p = params(pixels, 0.01, WorkingMode::HOME);
+        for sigma_deg in [0.0, 120.0] {
+            for m in [&Corners as &dyn Maximizer, &Certified::default()] {
+                let slice = run(&p, sigma_deg, m);
+                let mut compared = 0;
+                for (i, pixel) in slice.pixels.iter().enumerate() {
+                    let Pixel::Valid(got) = pixel else { continue };
+                    let n = nominal_at(slice.tt_at(i).unwrap(), p.eps, p.mode).unwrap();
+                    assert_eq!(*got, m.maximize(&n).unwrap(), "pixel {i} of sigma {sigma_deg}");
+                    compared += 1;
+                }
+                assert!(compared > pixels * pixels / 2, "only {compared} pixels compared");
+            }
+        }
+    }
+}
