@@ -125,12 +125,13 @@ impl EnclosureCache {
     /// Beyond this many entries, regions are enclosed without being kept.
     const CAPACITY: usize = Self::SLOTS / 2;
 
+    /// The region's home slot: the top bits of a multiplicative hash of its bits.
     fn hash(region: &Region) -> usize {
         let mut h = 0u64;
         for x in region.c.iter().chain(&region.r) {
             h = (h ^ x.to_bits()).wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(29);
         }
-        (h >> 54) as usize
+        (h >> (64 - Self::SLOTS.trailing_zeros())) as usize
     }
 
     /// The slot of `region`: where it is stored, or the empty slot where it would go.
@@ -1057,7 +1058,10 @@ fn search(
             // 155 of 7,063 such regions), and the region is split.
             _ => with_enclosure(n, state, &top_region, |e, refined| match analyse(e)? {
                 s if *refined || s.exact || done(s.upper.min(top_upper), best.lower.max(s.lower)) => Ok(s),
-                s if s.upper.min(top_upper) - best.lower.max(s.lower).max(floor) > REFINE_WITHIN * best.lower.max(s.lower).max(floor).abs() => Ok(s),
+                s if {
+                    let attained = best.lower.max(s.lower).max(floor);
+                    s.upper.min(top_upper) - attained > REFINE_WITHIN * attained.abs()
+                } => Ok(s),
                 _ => {
                     refine(n, e);
                     *refined = true;
@@ -1434,15 +1438,14 @@ mod tests {
         let mut random = uniform(0x2545_f491_4f6c_dd1du64);
         let keep = 0.6;
         let u = [-1.0, -keep, keep, 1.0];
-        for mode in 0..3 {
+        for (mode, by_free) in TRUNCATED_BOX.iter().enumerate() {
             // With no free axis the region is its vertex, and nothing is left.
-            for free in 1..8usize {
+            for (free, (points, count)) in by_free.iter().enumerate().skip(1) {
                 for _ in 0..20 {
                     // |c + M u|, convex; even for mode 2.
                     let m: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| random()));
                     let c: [f64; 3] = if mode == 2 { [0.0; 3] } else { std::array::from_fn(|_| random()) };
                     let f = |p: [f64; 3]| (0..3).map(|i| (c[i] + (0..3).map(|j| m[i][j] * p[j]).sum::<f64>()).powi(2)).sum::<f64>();
-                    let (points, count) = &TRUNCATED_BOX[mode][free];
                     // Fixed axes contribute nothing: their coordinate is 0.
                     let at = |t: &[u8; 3]| std::array::from_fn(|j| if free >> j & 1 == 1 { u[t[j] as usize] } else { 0.0 });
                     let top = points[..*count].iter().map(|t| f(at(t))).fold(0.0, f64::max);
@@ -1459,7 +1462,7 @@ mod tests {
                     // Every listed point lies in the region that is left.
                     for t in &points[..*count] {
                         let cut = |outer: u8| (0..3).filter(|j| free >> j & 1 == 1).all(|j| t[j] == outer);
-                        assert!(!cut(3) && !(mode >= 1 && cut(0)), "mode {mode} free {free:03b}: {t:?} is a cut corner");
+                        assert!(!(cut(3) || mode >= 1 && cut(0)), "mode {mode} free {free:03b}: {t:?} is a cut corner");
                     }
                 }
             }
