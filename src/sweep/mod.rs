@@ -144,8 +144,9 @@ impl PixelAngles {
 }
 
 /// The angles of every pixel of `raster` (`None` outside the disc), computed once for all
-/// the slices of a sweep: the last raster's table is kept. (An arctangent and two sines per
-/// pixel, about 7 % of a certified pixel.)
+/// the slices of a sweep (an arctangent and two sines per pixel, about 7 % of a certified
+/// pixel). The last raster's table stays allocated, one per process whatever the number of
+/// slices: 56 bytes a pixel, 1.8 MB at P = 181.
 fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
     type Table = std::sync::Arc<Vec<Option<PixelAngles>>>;
     static LAST: std::sync::Mutex<Option<(Raster, Table)>> = std::sync::Mutex::new(None);
