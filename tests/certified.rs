@@ -5,7 +5,7 @@ mod common;
 
 use rand::Rng;
 use rotacc::agile_eye::WorkingMode;
-use rotacc::sweep::{Certified, Grid, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice};
+use rotacc::sweep::{Certified, Grid, Maximizer, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice};
 
 fn params(pixels: usize, eps_deg: f64) -> SweepParams {
     SweepParams {
@@ -150,4 +150,26 @@ fn large_errors_are_bounded_honestly_too() {
         }
     }
     assert!(checked > 100, "only {checked} pixels checked");
+}
+
+#[test]
+fn small_budgets_still_search() {
+    // Below a budget of 16 the stall check must not come before the first region: some
+    // pixels the whole box does not settle are then certified by bisection within 8 regions.
+    let p = params(41, 0.01);
+    let m = Certified { budget: 8, ..Certified::default() };
+    let (mut searched, mut certified) = (0, 0);
+    for i in 0..p.raster.len() {
+        let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
+        let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, 120f64.to_radians());
+        let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
+        if rotacc::sweep::certified::settled_on_whole_box(&n) {
+            continue;
+        }
+        searched += 1;
+        if let Ok(max) = m.maximize(&n) {
+            certified += (max.certified == Some(true)) as usize;
+        }
+    }
+    assert!(searched > 20 && certified > 0, "{certified} of {searched} searched pixels certified");
 }

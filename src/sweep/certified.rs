@@ -1035,10 +1035,11 @@ fn search(
     };
     while let Some((top_upper, top_index, top_region)) = open.pop() {
         // A search that has not brought its bound within a factor STALL of what it attained
-        // after a sixteenth of its budget is next to a singularity: the rest would be spent
-        // in vain, so it stops there; so does one that could enclose neither the box nor any
-        // of its eight halves.
-        let stalled = (analysed == budget / 16 && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)))) || (analysed == 9 && enclosed == 0);
+        // after a sixteenth of its budget (one region at least: below a budget of 16 the check
+        // would come before any) is next to a singularity: the rest would be spent in vain,
+        // so it stops there; so does one that could enclose neither the box nor any of its
+        // eight halves.
+        let stalled = (analysed == (budget / 16).max(1) && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)))) || (analysed == 9 && enclosed == 0);
         if done(top_upper, best.lower) || analysed >= budget || stalled {
             open.restore(top_upper, top_index);
             break;
