@@ -818,7 +818,10 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
     // Around the nominal (x_c = 0 to rounding) the opposite vertex ties: one candidate cannot do.
     let symmetric = xc.norm() <= rem;
     let mut other: Option<Sample> = None;
-    for lambda in [0.5, 0.1, 0.01] {
+    // Corner cubes of half the region's width settle almost every such test; a tenth settled
+    // about a hundred more on the slices sigma = 0, 90 and 120, and a hundredth none of the
+    // 40,000 it was tried on, so it is not tried.
+    for lambda in [0.5, 0.1] {
         if !monotone_at(best_s, lambda) {
             continue;
         }
