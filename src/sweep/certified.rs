@@ -664,21 +664,37 @@ enum ModelKind {
 }
 
 impl Model {
-    /// The model's bound on a subregion of its region.
-    fn bound(&self, sub: &Region) -> f64 {
+    /// The linear model's largest value on a subregion of its region, and the signs of the
+    /// vertex where it is reached (the first in `SIGNS` order among equals; for the twist,
+    /// toward the gradient, up where it is zero).
+    #[inline(always)]
+    fn vertex_max(&self, sub: &Region) -> (f64, [f64; 3]) {
         let d: [f64; 3] = std::array::from_fn(|j| sub.c[j] - self.c[j]);
         match self.kind {
             ModelKind::Norm { x, m } => {
                 let center = x + m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
                 let half = [m[0] * sub.r[0], m[1] * sub.r[1], m[2] * sub.r[2]];
-                let mut best2: f64 = 0.0;
+                // Squared norms: comparisons need no square roots.
+                let (mut best2, mut best_s) = (-1.0, SIGNS[0]);
                 for s in SIGNS {
-                    best2 = best2.max((center + half[0] * s[0] + half[1] * s[1] + half[2] * s[2]).norm_squared());
+                    let value = (center + half[0] * s[0] + half[1] * s[1] + half[2] * s[2]).norm_squared();
+                    if value > best2 {
+                        (best2, best_s) = (value, s);
+                    }
                 }
-                best2.sqrt() + self.rem
+                (best2.sqrt(), best_s)
             }
-            ModelKind::Linear { t, g } => t + (0..3).map(|j| g[j] * d[j] + g[j].abs() * sub.r[j]).sum::<f64>() + self.rem,
+            ModelKind::Linear { t, g } => {
+                let shift = (0..3).map(|j| g[j] * d[j]).sum::<f64>();
+                let spread = (0..3).map(|j| g[j].abs() * sub.r[j]).sum::<f64>();
+                (t + shift + spread, g.map(|g| if g >= 0.0 { 1.0 } else { -1.0 }))
+            }
         }
+    }
+
+    /// The model's bound on a subregion of its region.
+    fn bound(&self, sub: &Region) -> f64 {
+        self.vertex_max(sub).0 + self.rem
     }
 }
 
@@ -750,17 +766,8 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
     let mm: [Vector3<f64>; 3] = e.omega.map(|w| project(w.cross(&e.center.s.m.d1)));
     let r = region.r;
     let rem = remainder(&e.hd, &r);
-    // Squared norms: comparisons need no square roots.
-    let lin2 = |d: [f64; 3]| (xc + mm[0] * d[0] + mm[1] * d[1] + mm[2] * d[2]).norm_squared();
-    let (mut best2, mut best_s) = (-1.0, SIGNS[0]);
-    for s in SIGNS {
-        let value = lin2([s[0] * r[0], s[1] * r[1], s[2] * r[2]]);
-        if value > best2 {
-            best2 = value;
-            best_s = s;
-        }
-    }
-    let best = best2.sqrt();
+    let model = Model { c: region.c, rem, kind: ModelKind::Norm { x: xc, m: mm } };
+    let (best, best_s) = model.vertex_max(region);
     if best + rem <= prune {
         return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region, model: None });
     }
@@ -768,7 +775,7 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
     let vc = sample(n, state, at)?;
     let mut step = Step { upper: best + rem, lower: vc.sin_alpha, at, exact: false, reduced: *region, model: None };
     // Exactness: corner cubes of side lambda r at candidate vertices, on each of which |x| is
-    // monotone along every axis, and boxes covering the rest, all below the best vertex value.
+    // monotone along every axis, and the rest of the region below the best vertex value.
     let mm_norm = mm.map(|m| m.norm());
     let x_max = xc.norm() + r[0] * mm_norm[0] + r[1] * mm_norm[1] + r[2] * mm_norm[2];
     let mut gram = [[0.0; 3]; 3];
@@ -865,7 +872,7 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             }
         }
     }
-    step.model = Some(Model { c: region.c, rem, kind: ModelKind::Norm { x: xc, m: mm } });
+    step.model = Some(model);
     Ok(step)
 }
 
@@ -874,8 +881,9 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
-    let rem = remainder(&e.ht, &r);
-    let upper = sign * cc.s.tau() + (0..3).map(|j| grad[j].abs() * r[j]).sum::<f64>() + rem;
+    let model = Model { c: region.c, rem: remainder(&e.ht, &r), kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } };
+    let (best, toward) = model.vertex_max(region);
+    let upper = best + model.rem;
     if upper <= prune {
         return Ok(Step { upper, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region, model: None });
     }
@@ -887,12 +895,10 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
             reduced.r[j] = 0.0;
         }
     }
-    let toward = grad.map(|g| if g >= 0.0 { 1.0 } else { -1.0 });
     let at = reduced.vertex(toward);
     let value = sign * sample(n, state, at)?.tau();
     let exact = reduced.r == [0.0; 3];
-    let model = (!exact).then(|| Model { c: region.c, rem, kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } });
-    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced, model })
+    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced, model: (!exact).then_some(model) })
 }
 
 /// The free axes of `region` along which the twist is monotone: where `d tau / d delta_j`
