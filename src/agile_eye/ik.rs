@@ -12,7 +12,7 @@ pub const LEG_SINGULAR_SINE: f64 = 1e-12;
 ///
 /// ```
 /// use rotacc::agile_eye::{inverse_kinematics, WorkingMode};
-/// use nalgebra::{Rotation3, Vector3};
+/// use nalgebra::Rotation3;
 /// let q = inverse_kinematics(&Rotation3::identity(), WorkingMode::HOME).unwrap();
 /// assert_eq!(q, [0.0, 0.0, 0.0]);
 /// ```

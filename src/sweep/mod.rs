@@ -123,7 +123,13 @@ static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> = std::sync::LazyLock::
 /// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
 /// `None` where the pose itself is singular (its IK is undefined).
 pub fn nominal_at(tt: TiltTorsion, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-    Nominal::new(&orientation_from_tt(tt), eps, mode.signs(), &AXIS)
+    nominal_of(&orientation_from_tt(tt), eps, mode)
+}
+
+/// The nominal of orientation `r`, with the camera's axis: what [`nominal_at`] and the sweep's
+/// pixels share.
+fn nominal_of(r: &nalgebra::Rotation3<f64>, eps: f64, mode: WorkingMode) -> Option<Nominal> {
+    Nominal::new(r, eps, mode.signs(), &AXIS)
 }
 
 /// A pixel's `(phi, theta)` with their sines and cosines, the same in every slice.
@@ -138,8 +144,7 @@ struct PixelAngles {
 impl PixelAngles {
     /// [`nominal_at`] for this pixel at torsion `sigma`, to the bit.
     fn nominal(&self, sigma: f64, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-        let r = orientation_from_tt_sines(TiltTorsion::new(self.phi, self.theta, sigma), self.phi_sin_cos, self.theta_sin_cos);
-        Nominal::new(&r, eps, mode.signs(), &AXIS)
+        nominal_of(&orientation_from_tt_sines(TiltTorsion::new(self.phi, self.theta, sigma), self.phi_sin_cos, self.theta_sin_cos), eps, mode)
     }
 }
 
