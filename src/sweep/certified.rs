@@ -56,6 +56,8 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
 use std::f64::consts::FRAC_PI_2;
 
+mod taylor;
+
 const SQRT3: f64 = 1.732_050_807_568_877_2;
 /// Relative margin required of every floating-point inequality of a certificate.
 const MARGIN: f64 = 1e-9;
@@ -1159,10 +1161,17 @@ fn ascend(n: &Nominal, state: &PixelState, start: Search, value: impl Fn(&Sample
     Search { lower: best, at, upper: start.upper.max(best), ..start }
 }
 
+/// Whether the Taylor model of the kinematics at the nominal settles the pixel of `n`
+/// alone (see `taylor`): for diagnostics and tests.
+pub fn settled_by_model(n: &Nominal) -> bool {
+    taylor::settle(n, &PixelState::new(n)).is_some()
+}
+
 /// Whether the certified method settles the pixel of `n` on the whole box, both measures'
 /// maxima proven at vertices without bisection: for diagnostics and tests.
 pub fn settled_on_whole_box(n: &Nominal) -> bool {
-    matches!(settle_whole_box(n, &PixelState::new(n)), WholeBox::Settled(_))
+    let state = PixelState::new(n);
+    taylor::settle(n, &state).is_some() || matches!(settle_whole_box(n, &state), WholeBox::Settled(_))
 }
 
 /// What the whole box gives: the pixel, or the enclosure the search starts from (`None`
@@ -1197,7 +1206,11 @@ impl Maximizer for Certified {
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let state = PixelState::new(n);
-        // Most pixels are settled on the whole box; the rest are searched.
+        // Most pixels are settled by the Taylor model, most others on the whole box; the
+        // rest are searched.
+        if let Some(pixel) = taylor::settle(n, &state) {
+            return Ok(pixel);
+        }
         match settle_whole_box(n, &state) {
             WholeBox::Settled(pixel) => Ok(pixel),
             WholeBox::Open(root) => self.search_pixel(n, &state, root.as_ref()),

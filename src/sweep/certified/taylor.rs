@@ -1,0 +1,351 @@
+//! The whole box at once, from a second-order Taylor model of the DK at the nominal pose
+//! with proven remainders on its values and first derivatives: where those settle both
+//! measures, the pixel costs two to four DK solves and a few hundred flops, with no
+//! enclosure and no bisection.
+//!
+//! **The model.** The platform is `v_i = exp([omega]) v0_i`, with `omega` the rotation vector
+//! of `R R0^T` (base frame); leg `i` closes where
+//! `G_i(omega, delta) = w_i(delta_i) . exp([omega]) v0_i = 0`,
+//! `w_i = cos delta_i w0_i + sin delta_i uw0_i`. Order by order in `delta`:
+//! - first: `a_i . omega1 + b_i delta_i = 0` with `a_i = v0_i x w0_i`, `b_i = uw0_i . v0_i`,
+//!   so `omega1 = J delta`, `J = -A^-1 diag(b)`;
+//! - second: `a_i . omega2 = -q_i` with
+//!   `q_i = (w0_i . omega1)(v0_i . omega1) / 2 + delta_i (c_i . omega1)`, `c_i = v0_i x uw0_i`.
+//!
+//! **The remainder.** At `omega^ = omega1 + omega2` every `|G_i|` is of third order, bounded
+//! term by term (`Bounds::new`). With `C = A^-1` (as computed) and `kappa` bounding
+//! `|I - C D_omega G|` on the ball of radius `rho = 2 |C| |G(omega^)|` about `omega^`,
+//! `kappa <= 1/2` makes `omega -> omega - C G` a contraction of that ball (Krawczyk): the DK
+//! has exactly one solution in it, continuous in `delta` from the nominal, and no leg gets
+//! near a singularity there (`|u_i x v_i| >= |b_i| - |omega|`), so it is the branch the
+//! sign-matched closed form returns, and `|omega - omega^| <= rho` on the whole box.
+//! Differentiating `G(omega(delta), delta) = 0` bounds the derivatives the same way:
+//! `D(omega - omega^) = -K^-1 Phi` with `|K^-1| <= 2 |C|` and `Phi` the derivative of the
+//! model's residual, of second order (`rho'`).
+//!
+//! **The measures.** The twist `tau = 2 atan(tan(|omega|/2) / |omega| (omega . d0))` differs
+//! from `s = omega . d0` by third-order terms, and its gradient from `d0` by at most
+//! `0.55 |omega|^2`; `sin alpha = |x|`, `x` the part of `exp([omega]) d0` normal to `d0`,
+//! whose model is `x^ = (omega . e2 + (omega . e1)(omega . d0)/2, -omega . e1 + (omega . e2)(omega . d0)/2)`
+//! in a frame `(d0, e1, e2 = d0 x e1)`. Both models are quadratic in `delta`.
+//!
+//! **Exactness.** The twist is monotone along axis `j` on the whole box where its model's
+//! derivative `g_j + 2 (H delta)_j` keeps its sign with room for the remainder: then its
+//! largest and smallest values are at the vertex its gradient points to and at the opposite
+//! one, exactly. For the tilt, `|x| = max n . x` over unit vectors `n` of the plane; where
+//! every `n . x` is monotone along every axis (outside narrow arcs about the normals of the
+//! columns `m_j` of the linear part) its maximum is at a vertex, so below the largest `|x|`
+//! of a vertex; on those arcs it is below the support of the zonotope `M box` plus the
+//! model's quadratic part and remainder. When that bound falls short of the best vertex's
+//! `|x|`, that vertex is the maximum, exactly.
+//!
+//! Any failed condition hands the pixel to the enclosures and the branch and bound, which
+//! give the same answer where both apply.
+
+use super::{MARGIN, PixelState, SQRT3, pixel_max, sample};
+use crate::sweep::method::{Nominal, PixelMax};
+
+/// A quadratic form `delta^T H delta` on the joint offsets, by its entries
+/// `[H00, H11, H22, H01, H02, H12]`.
+type Quadratic = [f64; 6];
+
+type V3 = [f64; 3];
+
+fn dot(a: &V3, b: &V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: &V3, b: &V3) -> V3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn norm(a: &V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn l1(x: &V3) -> f64 {
+    x[0].abs() + x[1].abs() + x[2].abs()
+}
+
+/// `sum_k |H_jk|` for each row `j`.
+fn row_sums(h: &Quadratic) -> V3 {
+    let a = h.map(f64::abs);
+    [a[0] + a[3] + a[4], a[1] + a[3] + a[5], a[2] + a[4] + a[5]]
+}
+
+/// `s^T H s` for a sign pattern `s` (`s_j = +-1`).
+fn at_signs(h: &Quadratic, s: &V3) -> f64 {
+    h[0] + h[1] + h[2] + 2.0 * (h[3] * s[0] * s[1] + h[4] * s[0] * s[2] + h[5] * s[1] * s[2])
+}
+
+/// The model of the kinematics at the nominal, second order in the joint offsets, with the
+/// bounds of its remainder on the box `[-eps, eps]^3`.
+struct Model {
+    /// `omega^ . d0 = g . delta + delta^T h delta`.
+    g: V3,
+    h: Quadratic,
+    /// `x^ = m delta + (delta^T x1 delta, delta^T x2 delta)`, `m` by columns.
+    m: [[f64; 2]; 3],
+    x1: Quadratic,
+    x2: Quadratic,
+    b: Bounds,
+}
+
+/// Bounds over the box of the model's error, all `>= 0`.
+struct Bounds {
+    /// `|tau - s^|` and `|d tau / d delta_j - d s^ / d delta_j|`.
+    tau: f64,
+    tau_slope: f64,
+    /// `|x - x^|` and `|d x / d delta_j - d x^ / d delta_j|` (Euclidean, in the plane).
+    x: f64,
+    x_slope: f64,
+}
+
+/// The sizes of the model's parts on the box, from which its remainders are bounded.
+struct Sizes {
+    /// `|C|_F` for `C = A^-1`, and `min |b_i|`.
+    c: f64,
+    b_min: f64,
+    /// `|omega1| <= w1`, `|omega2| <= w2`, `|D omega1| <= d1`, `|D omega2| <= d2`.
+    w1: f64,
+    w2: f64,
+    d1: f64,
+    d2: f64,
+    /// `max |w0_i . v0_i|`: the nominal's closure, as rounded.
+    closure: f64,
+}
+
+impl Bounds {
+    /// The remainders; `None` where the contraction argument fails.
+    fn new(eps: f64, z: &Sizes) -> Option<Self> {
+        let (w1, w2, d1, d2) = (z.w1, z.w2, z.d1, z.d2);
+        let (w, d) = (w1 + w2, d1 + d2);
+        // |G_i(omega^, delta)|: the products with omega2 that the second order leaves,
+        // exp's remainder beyond second order, the joint's rotation beyond second order,
+        // and the nominal's rounded closure.
+        let (e2, e3) = (eps * eps, eps * eps * eps);
+        let res = 0.5 * w2 * (w + w1) + eps * w2 + 0.172 * w * w * w + 0.52 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
+        let rho = 2.0 * z.c * SQRT3 * res;
+        let wb = w + rho;
+        let kappa = z.c * SQRT3 * (1.5 * wb + eps);
+        if !(kappa <= 0.5) || !(wb < z.b_min) || !(wb <= 0.05) {
+            return None;
+        }
+        // |d G_i(omega^(delta), delta) / d delta_j|: the same terms differentiated.
+        let dres = 0.5 * (d2 * (w + w1) + w2 * (d + d1))
+            + w2
+            + eps * d2
+            + 0.53 * w * w * d
+            + 0.52 * w * w
+            + 1.06 * eps * w * d
+            + eps * w
+            + 0.56 * e2 * d
+            + e2 / 2.0
+            + 0.19 * e3 * d
+            + eps * z.closure;
+        let rho_slope = 2.0 * z.c * (SQRT3 * (dres + 1.7 * rho * d) + 1.11 * rho);
+        let slope = d + rho_slope;
+        let cross_terms = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
+        Some(Bounds {
+            tau: rho + 0.17 * wb * wb * wb,
+            tau_slope: rho_slope + 0.55 * wb * wb * slope,
+            x: std::f64::consts::SQRT_2 * (1.11 * rho + 0.177 * w * w * w + 0.5 * w2 * (w + w1)),
+            x_slope: 1.11 * rho_slope + 1.2 * rho * d + 0.53 * w * w * d + std::f64::consts::SQRT_2 * cross_terms,
+        })
+    }
+}
+
+impl Model {
+    /// The model at the nominal of `n`; `None` where `A` is singular or ill-conditioned, or
+    /// the remainder cannot be bounded.
+    fn new(n: &Nominal) -> Option<Self> {
+        let eps = n.eps;
+        let v0: [V3; 3] = n.v0.map(Into::into);
+        let w0: [V3; 3] = n.w0.map(Into::into);
+        let uw0: [V3; 3] = n.uw0.map(Into::into);
+        let a: [V3; 3] = std::array::from_fn(|i| cross(&v0[i], &w0[i]));
+        // C = A^-1 by columns: the cofactors over the determinant.
+        let cof = [cross(&a[1], &a[2]), cross(&a[2], &a[0]), cross(&a[0], &a[1])];
+        let det = dot(&a[0], &cof[0]);
+        let cols = cof.map(|k| k.map(|x| x / det));
+        let c_norm = (dot(&cols[0], &cols[0]) + dot(&cols[1], &cols[1]) + dot(&cols[2], &cols[2])).sqrt();
+        let a_norm = (dot(&a[0], &a[0]) + dot(&a[1], &a[1]) + dot(&a[2], &a[2])).sqrt();
+        // Below this condition number the rounding of C, relative `cond 2^-52`, stays
+        // orders of magnitude under MARGIN.
+        if !(c_norm * a_norm <= 1e4) {
+            return None;
+        }
+        let b: V3 = std::array::from_fn(|i| dot(&uw0[i], &v0[i]));
+        // J = -C diag(b) by columns; J^T f = (-b_k C_k . f)_k.
+        let j: [V3; 3] = std::array::from_fn(|k| cols[k].map(|x| -b[k] * x));
+        let jt = |f: &V3| -> V3 { [dot(&j[0], f), dot(&j[1], f), dot(&j[2], f)] };
+        // q_i = (P_i . delta)(Q_i . delta) / 2 + delta_i (S_i . delta), as quadratic forms.
+        let mut q_sup = [0.0; 3];
+        let mut dq_sq = 0.0;
+        let mut forms = [[0.0; 6]; 3];
+        for i in 0..3 {
+            let p = jt(&w0[i]);
+            let q = jt(&v0[i]);
+            let s = jt(&cross(&v0[i], &uw0[i]));
+            let (lp, lq, ls) = (l1(&p), l1(&q), l1(&s));
+            q_sup[i] = eps * eps * (0.5 * lp * lq + ls);
+            for r in 0..3 {
+                let dq = eps * (0.5 * (p[r].abs() * lq + q[r].abs() * lp) + s[r].abs() + if r == i { ls } else { 0.0 });
+                dq_sq += dq * dq;
+            }
+            let pq = |r: usize, t: usize| 0.25 * (p[r] * q[t] + q[r] * p[t]);
+            let mut f = [pq(0, 0), pq(1, 1), pq(2, 2), pq(0, 1), pq(0, 2), pq(1, 2)];
+            // delta_i (S . delta): S_i on the diagonal, S_k / 2 on the off-diagonal (i, k).
+            f[i] += s[i];
+            let off = |k: usize| match (i.min(k), i.max(k)) {
+                (0, 1) => 3,
+                (0, 2) => 4,
+                _ => 5,
+            };
+            for k in (0..3).filter(|&k| k != i) {
+                f[off(k)] += 0.5 * s[k];
+            }
+            forms[i] = f;
+        }
+        let j_cols = [0, 1, 2].map(|k| b[k].abs() * norm(&cols[k]));
+        let sizes = Sizes {
+            c: c_norm,
+            b_min: b[0].abs().min(b[1].abs()).min(b[2].abs()),
+            w1: eps * (j_cols[0] + j_cols[1] + j_cols[2]),
+            w2: c_norm * norm(&q_sup),
+            d1: norm(&j_cols),
+            d2: c_norm * dq_sq.sqrt(),
+            closure: (0..3).fold(0.0f64, |m, i| m.max(dot(&w0[i], &v0[i]).abs())),
+        };
+        let bounds = Bounds::new(eps, &sizes)?;
+        // The frame (d0, e1, e2 = d0 x e1): e1 normal to d0, from the base axis least
+        // aligned with it.
+        let d0: V3 = n.d0.into();
+        let k = if d0[0].abs() <= d0[1].abs() && d0[0].abs() <= d0[2].abs() {
+            0
+        } else if d0[1].abs() <= d0[2].abs() {
+            1
+        } else {
+            2
+        };
+        let mut axis = [0.0; 3];
+        axis[k] = 1.0;
+        let e1 = cross(&d0, &axis);
+        let e1 = e1.map(|x| x / norm(&e1));
+        let e2 = cross(&d0, &e1);
+        // omega^ . f = (J^T f) . delta - sum_i (C^T f)_i q_i(delta).
+        let quadratic = |f: &V3| -> Quadratic {
+            let y = [dot(&cols[0], f), dot(&cols[1], f), dot(&cols[2], f)];
+            std::array::from_fn(|e| -(y[0] * forms[0][e] + y[1] * forms[1][e] + y[2] * forms[2][e]))
+        };
+        let (g, l1v, l2v) = (jt(&d0), jt(&e1), jt(&e2));
+        let (h, h1, h2) = (quadratic(&d0), quadratic(&e1), quadratic(&e2));
+        // x^ = (p2 + p1 s / 2, -p1 + p2 s / 2), p_k = omega^ . e_k, s = omega^ . d0.
+        let half_product = |l: &V3| -> Quadratic {
+            let e = |r: usize, t: usize| 0.25 * (l[r] * g[t] + l[t] * g[r]);
+            [e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]
+        };
+        let (hp1, hp2) = (half_product(&l1v), half_product(&l2v));
+        let x1 = std::array::from_fn(|e| h2[e] + hp1[e]);
+        let x2 = std::array::from_fn(|e| -h1[e] + hp2[e]);
+        let m = std::array::from_fn(|k| [l2v[k], -l1v[k]]);
+        Some(Model { g, h, m, x1, x2, b: bounds })
+    }
+}
+
+/// The pixel of `n` with both maxima proven at vertices from the model; `None` where the
+/// model does not settle it.
+pub(super) fn settle(n: &Nominal, state: &PixelState) -> Option<PixelMax> {
+    let model = Model::new(n)?;
+    let twist = twist_max(n, state, &model)?;
+    let alpha = tilt_max(n, state, &model)?;
+    Some(pixel_max(n, state, (alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
+}
+
+/// The vertex `eps s` of the box.
+fn vertex(eps: f64, s: &V3) -> [f64; 3] {
+    s.map(|x| x * eps)
+}
+
+/// The largest `beta = |tau|` and its vertex, where the twist is monotone along every axis.
+fn twist_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64; 3])> {
+    let eps = n.eps;
+    let rows = row_sums(&model.h);
+    for k in 0..3 {
+        if !(model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope) * (1.0 + MARGIN)) {
+            return None;
+        }
+    }
+    let signs = model.g.map(f64::signum);
+    let (up, down) = (vertex(eps, &signs), vertex(-eps, &signs));
+    // s^(up) = g . up + Q and -s^(down) = g . up - Q: the quadratic part decides which way
+    // twists further, where it beats the remainder.
+    let quad = eps * eps * at_signs(&model.h, &signs);
+    let both = quad.abs() <= model.b.tau * (1.0 + MARGIN);
+    let plus = if both || quad > 0.0 { Some(sample(n, state, up).ok()?.tau()) } else { None };
+    let minus = if both || quad < 0.0 { Some(-sample(n, state, down).ok()?.tau()) } else { None };
+    Some(match (plus, minus) {
+        (Some(p), Some(m)) if m > p => (m, down),
+        (Some(p), _) => (p, up),
+        (None, Some(m)) => (m, down),
+        (None, None) => unreachable!("one way is always sampled"),
+    })
+}
+
+/// The largest alpha and its vertex, where the tilt's maximum is proven at one.
+fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64; 3])> {
+    let eps = n.eps;
+    let (r1, r2) = (row_sums(&model.x1), row_sums(&model.x2));
+    // |n . d(x - m delta)/d delta_j| <= slack[j] for every unit n; |x - m delta| <= spread.
+    let slack: V3 = std::array::from_fn(|j| 2.0 * eps * (r1[j] + r2[j]) + model.b.x_slope);
+    let spread = 0.5 * eps * (slack[0] + slack[1] + slack[2] - 3.0 * model.b.x_slope) + model.b.x;
+    // The model at the vertices, by opposite pairs: x^(-+eps s) = -+eps m s + eps^2 Q(s).
+    let m = &model.m;
+    let mut values = [(0.0, [0.0; 3]); 8];
+    let mut best = 0;
+    for k in 0..4 {
+        let s = [1.0, if k & 1 == 1 { 1.0 } else { -1.0 }, if k & 2 == 2 { 1.0 } else { -1.0 }];
+        let lin = [0, 1].map(|c| eps * (m[0][c] + s[1] * m[1][c] + s[2] * m[2][c]));
+        let quad = [at_signs(&model.x1, &s), at_signs(&model.x2, &s)].map(|q| eps * eps * q);
+        let norm = |sign: f64| ((sign * lin[0] + quad[0]).powi(2) + (sign * lin[1] + quad[1]).powi(2)).sqrt();
+        values[2 * k] = (norm(1.0), vertex(eps, &s));
+        values[2 * k + 1] = (norm(-1.0), vertex(-eps, &s));
+    }
+    for (k, value) in values.iter().enumerate() {
+        if value.0 > values[best].0 {
+            best = k;
+        }
+    }
+    // Every other vertex below the best one's sampled value, by the model or by its own
+    // sample (the best so far only grows, so earlier verdicts stand).
+    let mut top = sample(n, state, values[best].1).ok()?;
+    for &(x, v) in &values {
+        if v == top.offsets || x + model.b.x < top.sin_alpha * (1.0 - MARGIN) {
+            continue;
+        }
+        let s = sample(n, state, v).ok()?;
+        if s.sin_alpha > top.sin_alpha {
+            top = s;
+        }
+    }
+    // Off the arcs where some n . x is not monotone, the maximum is at a vertex; on them it
+    // is below the zonotope's support (largest at an end of the arc, up to 1 / cos) plus
+    // the spread.
+    let support = |u: &[f64; 2]| eps * [0, 1, 2].iter().map(|&j| (u[0] * m[j][0] + u[1] * m[j][1]).abs()).sum::<f64>();
+    for j in 0..3 {
+        let len = (m[j][0] * m[j][0] + m[j][1] * m[j][1]).sqrt();
+        let sin = slack[j] / len;
+        if !(sin <= 0.5) {
+            return None;
+        }
+        let cos = (1.0 - sin * sin).sqrt();
+        let (along, normal) = ([m[j][0] / len, m[j][1] / len], [-m[j][1] / len, m[j][0] / len]);
+        let end = |t: f64| [normal[0] * cos + t * along[0] * sin, normal[1] * cos + t * along[1] * sin];
+        let arc = support(&end(1.0)).max(support(&end(-1.0))) / cos + spread;
+        if !(arc < top.sin_alpha * (1.0 - MARGIN)) {
+            return None;
+        }
+    }
+    Some((top.alpha(), top.offsets))
+}
+
