@@ -42,7 +42,7 @@
 //! Any failed condition hands the pixel to the enclosures and the branch and bound, which
 //! give the same answer where both apply.
 
-use super::{MARGIN, PixelState, SQRT3, pixel_max, sample};
+use super::{MARGIN, PixelState, pixel_max, sample};
 use crate::sweep::method::{Nominal, PixelMax};
 
 /// A quadratic form `delta^T H delta` on the joint offsets, by its entries
@@ -89,6 +89,9 @@ struct Model {
     x1: Quadratic,
     x2: Quadratic,
     b: Bounds,
+    /// The plane normal to `d0` in which `x` is written.
+    #[cfg(test)]
+    frame: [V3; 2],
 }
 
 /// Bounds over the box of the model's error, all `>= 0`.
@@ -103,7 +106,8 @@ struct Bounds {
 
 /// The sizes of the model's parts on the box, from which its remainders are bounded.
 struct Sizes {
-    /// `|C|_F` for `C = A^-1`, and `min |b_i|`.
+    /// `sum_i |C_i|` over the columns of `C = A^-1`, which bounds `|C y|` by
+    /// `max_i |y_i|` times it, and `min |b_i|`.
     c: f64,
     b_min: f64,
     /// `|omega1| <= w1`, `|omega2| <= w2`, `|D omega1| <= d1`, `|D omega2| <= d2`.
@@ -125,10 +129,16 @@ impl Bounds {
         // and the nominal's rounded closure.
         let (e2, e3) = (eps * eps, eps * eps * eps);
         let res = 0.5 * w2 * (w + w1) + eps * w2 + 0.172 * w * w * w + 0.52 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
-        let rho = 2.0 * z.c * SQRT3 * res;
+        // Krawczyk on the ball of radius rho: |C G(omega^)| + kappa rho <= rho, where each row
+        // of D_omega G is within 1.5 |omega| + eps of A's, so kappa <= sum_i |C_i| (1.5 |omega| + eps).
+        let kappa_at = |radius: f64| z.c * (1.5 * (w + radius) + eps);
+        let rho = 1.05 * z.c * res / (1.0 - kappa_at(0.0));
+        let kappa = kappa_at(rho);
+        if !(kappa < 0.9) || !(z.c * res <= (1.0 - kappa) * rho) {
+            return None;
+        }
         let wb = w + rho;
-        let kappa = z.c * SQRT3 * (1.5 * wb + eps);
-        if !(kappa <= 0.5) || !(wb < z.b_min) || !(wb <= 0.05) {
+        if !(wb < z.b_min) || !(wb <= 0.05) {
             return None;
         }
         // |d G_i(omega^(delta), delta) / d delta_j|: the same terms differentiated.
@@ -143,7 +153,8 @@ impl Bounds {
             + e2 / 2.0
             + 0.19 * e3 * d
             + eps * z.closure;
-        let rho_slope = 2.0 * z.c * (SQRT3 * (dres + 1.7 * rho * d) + 1.11 * rho);
+        // D(omega - omega^) = -K^-1 Phi, |K^-1 y| <= |C y| / (1 - kappa).
+        let rho_slope = z.c * (dres + 1.7 * rho * d + 1.11 * rho) / (1.0 - kappa);
         let slope = d + rho_slope;
         let cross_terms = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
         Some(Bounds {
@@ -168,11 +179,11 @@ impl Model {
         let cof = [cross(&a[1], &a[2]), cross(&a[2], &a[0]), cross(&a[0], &a[1])];
         let det = dot(&a[0], &cof[0]);
         let cols = cof.map(|k| k.map(|x| x / det));
-        let c_norm = (dot(&cols[0], &cols[0]) + dot(&cols[1], &cols[1]) + dot(&cols[2], &cols[2])).sqrt();
-        let a_norm = (dot(&a[0], &a[0]) + dot(&a[1], &a[1]) + dot(&a[2], &a[2])).sqrt();
-        // Below this condition number the rounding of C, relative `cond 2^-52`, stays
-        // orders of magnitude under MARGIN.
-        if !(c_norm * a_norm <= 1e4) {
+        let col_norms = cols.map(|k| norm(&k));
+        let c_sum = col_norms[0] + col_norms[1] + col_norms[2];
+        // The rows of A are unit vectors (v0_i normal to w0_i): below this condition number
+        // the rounding of C, relative `cond 2^-52`, stays orders of magnitude under MARGIN.
+        if !(c_sum <= 1e4) {
             return None;
         }
         let b: V3 = std::array::from_fn(|i| dot(&uw0[i], &v0[i]));
@@ -181,7 +192,7 @@ impl Model {
         let jt = |f: &V3| -> V3 { [dot(&j[0], f), dot(&j[1], f), dot(&j[2], f)] };
         // q_i = (P_i . delta)(Q_i . delta) / 2 + delta_i (S_i . delta), as quadratic forms.
         let mut q_sup = [0.0; 3];
-        let mut dq_sq = 0.0;
+        let mut dq_sup = [[0.0; 3]; 3];
         let mut forms = [[0.0; 6]; 3];
         for i in 0..3 {
             let p = jt(&w0[i]);
@@ -190,8 +201,7 @@ impl Model {
             let (lp, lq, ls) = (l1(&p), l1(&q), l1(&s));
             q_sup[i] = eps * eps * (0.5 * lp * lq + ls);
             for r in 0..3 {
-                let dq = eps * (0.5 * (p[r].abs() * lq + q[r].abs() * lp) + s[r].abs() + if r == i { ls } else { 0.0 });
-                dq_sq += dq * dq;
+                dq_sup[i][r] = eps * (0.5 * (p[r].abs() * lq + q[r].abs() * lp) + s[r].abs() + if r == i { ls } else { 0.0 });
             }
             let pq = |r: usize, t: usize| 0.25 * (p[r] * q[t] + q[r] * p[t]);
             let mut f = [pq(0, 0), pq(1, 1), pq(2, 2), pq(0, 1), pq(0, 2), pq(1, 2)];
@@ -207,14 +217,17 @@ impl Model {
             }
             forms[i] = f;
         }
-        let j_cols = [0, 1, 2].map(|k| b[k].abs() * norm(&cols[k]));
+        let j_cols = [0, 1, 2].map(|k| b[k].abs() * col_norms[k]);
+        // |C y| <= sum_i |C_i| |y_i|, column by column of D omega2 = -C Dq.
+        let c_times = |y: [f64; 3]| col_norms[0] * y[0] + col_norms[1] * y[1] + col_norms[2] * y[2];
+        let d2_cols = [0, 1, 2].map(|r| c_times([dq_sup[0][r], dq_sup[1][r], dq_sup[2][r]]));
         let sizes = Sizes {
-            c: c_norm,
+            c: c_sum,
             b_min: b[0].abs().min(b[1].abs()).min(b[2].abs()),
             w1: eps * (j_cols[0] + j_cols[1] + j_cols[2]),
-            w2: c_norm * norm(&q_sup),
+            w2: c_times(q_sup),
             d1: norm(&j_cols),
-            d2: c_norm * dq_sq.sqrt(),
+            d2: norm(&d2_cols),
             closure: (0..3).fold(0.0f64, |m, i| m.max(dot(&w0[i], &v0[i]).abs())),
         };
         let bounds = Bounds::new(eps, &sizes)?;
@@ -249,7 +262,16 @@ impl Model {
         let x1 = std::array::from_fn(|e| h2[e] + hp1[e]);
         let x2 = std::array::from_fn(|e| -h1[e] + hp2[e]);
         let m = std::array::from_fn(|k| [l2v[k], -l1v[k]]);
-        Some(Model { g, h, m, x1, x2, b: bounds })
+        Some(Model {
+            g,
+            h,
+            m,
+            x1,
+            x2,
+            b: bounds,
+            #[cfg(test)]
+            frame: [e1, e2],
+        })
     }
 }
 
@@ -347,5 +369,107 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
         }
     }
     Some((top.alpha(), top.offsets))
+}
+
+
+#[cfg(test)]
+mod tests {
+    //! The model and its remainders against the DK itself, at random offsets of the box:
+    //! every bound must hold, and stay within a few orders of the error it bounds.
+    use super::super::solve;
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::sweep::{Raster, nominal_at};
+    use crate::tilt_torsion::TiltTorsion;
+
+    /// `delta^T h delta`.
+    fn value(h: &Quadratic, d: &V3) -> f64 {
+        h[0] * d[0] * d[0] + h[1] * d[1] * d[1] + h[2] * d[2] * d[2] + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
+    }
+
+    /// `d (delta^T h delta) / d delta_j`.
+    fn slope(h: &Quadratic, d: &V3, j: usize) -> f64 {
+        let row = [[h[0], h[3], h[4]], [h[3], h[1], h[5]], [h[4], h[5], h[2]]][j];
+        2.0 * dot(&row, d)
+    }
+
+    /// `tau` and `x` (in the model's frame) at offsets `d`, from the DK.
+    fn truth(n: &Nominal, model: &Model, d: &V3) -> (f64, [f64; 2]) {
+        let c = solve(n, &PixelState::new(n), *d).expect("a regular pose");
+        let d1: V3 = c.s.m.d1.into();
+        (c.s.tau(), [dot(&model.frame[0], &d1), dot(&model.frame[1], &d1)])
+    }
+
+    fn modelled(model: &Model, d: &V3) -> (f64, [f64; 2]) {
+        let lin = |c: usize| model.m[0][c] * d[0] + model.m[1][c] * d[1] + model.m[2][c] * d[2];
+        (dot(&model.g, d) + value(&model.h, d), [lin(0) + value(&model.x1, d), lin(1) + value(&model.x2, d)])
+    }
+
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
+    #[test]
+    fn the_remainders_hold_on_the_box_and_are_not_vacuous() {
+        let mut rnd = uniform(7);
+        let raster = Raster { pixels: 31, theta_max: 90f64.to_radians() };
+        let (mut models, mut worst) = (0, [0.0f64; 4]);
+        for eps_deg in [0.01, 0.1, 1.0] {
+            let eps = f64::to_radians(eps_deg);
+            for sigma in [0.0, 60.0, 120.0f64] {
+                for i in 0..raster.len() {
+                    let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
+                    let Some(n) = nominal_at(TiltTorsion::new(phi, theta, sigma.to_radians()), eps, WorkingMode::HOME) else { continue };
+                    let Some(model) = Model::new(&n) else { continue };
+                    models += 1;
+                    let b = &model.b;
+                    for k in 0..12 {
+                        // Vertices, edges and the inside.
+                        let d: V3 = std::array::from_fn(|j| if k < 4 && j != k % 3 { eps.copysign(rnd()) } else { eps * rnd() });
+                        let (tau, x) = truth(&n, &model, &d);
+                        let (s, xm) = modelled(&model, &d);
+                        let x_err = (x[0] - xm[0]).hypot(x[1] - xm[1]);
+                        assert!((tau - s).abs() <= b.tau, "tau {tau:e} model {s:e} bound {:e}", b.tau);
+                        assert!(x_err <= b.x, "x error {x_err:e} bound {:e}", b.x);
+                        worst[0] = worst[0].max((tau - s).abs() / b.tau);
+                        worst[1] = worst[1].max(x_err / b.x);
+                        // Central differences, a step small enough that their own error
+                        // (third derivatives times h^2, and rounding over h) stays far below the bounds.
+                        let h = eps * 1e-3;
+                        for j in 0..3 {
+                            let mut up = d;
+                            let mut down = d;
+                            up[j] = (d[j] + h).min(eps);
+                            down[j] = (d[j] - h).max(-eps);
+                            let width = up[j] - down[j];
+                            let ((tu, xu), (td, xd)) = (truth(&n, &model, &up), truth(&n, &model, &down));
+                            let mid: V3 = std::array::from_fn(|k| (up[k] + down[k]) / 2.0);
+                            let t_slope = model.g[j] + slope(&model.h, &mid, j);
+                            let x_slope = [model.m[j][0] + slope(&model.x1, &mid, j), model.m[j][1] + slope(&model.x2, &mid, j)];
+                            let fd = 1e-8 * (t_slope.abs() + x_slope[0].abs() + x_slope[1].abs());
+                            let t_err = ((tu - td) / width - t_slope).abs();
+                            let x_err = ((xu[0] - xd[0]) / width - x_slope[0]).hypot((xu[1] - xd[1]) / width - x_slope[1]);
+                            assert!(t_err <= b.tau_slope + fd, "tau slope error {t_err:e} bound {:e}", b.tau_slope);
+                            assert!(x_err <= b.x_slope + fd, "x slope error {x_err:e} bound {:e}", b.x_slope);
+                            worst[2] = worst[2].max(t_err / b.tau_slope);
+                            worst[3] = worst[3].max(x_err / b.x_slope);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(models > 2000, "only {models} models");
+        println!("{models} models");
+        // The bounds are crude, but not by more than a few orders of magnitude: at the worst
+        // sample the error is at least that fraction of its bound.
+        println!("worst error / bound: {worst:?}");
+        assert!(worst.iter().all(|&w| w > 1e-3), "{worst:?}");
+    }
 }
 
