@@ -55,16 +55,25 @@ fn certified_is_never_below_the_grid() {
 fn dense_sampling_never_beats_the_upper_bound() {
     let mut rng = common::rng(40);
     let p = params(41, 0.01);
-    let (mut checked, mut bisected) = (0, 0);
+    let (mut checked, mut bisected, mut near) = (0, 0, 0);
     // sigma = 0 has its singular crosses inside the disc and sigma = 120 the C- curves:
-    // every pixel certified after bisection (more than 8 DK solves) is included.
+    // every pixel certified after bisection (more than 8 DK solves) is included, and every
+    // one next to a pixel that is singular or could not be certified.
     for sigma_deg in [0.0, 90.0, 120.0] {
         let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
+        let hard = |i: usize| match cert.pixels.get(i) {
+            Some(Pixel::Singular) => true,
+            Some(Pixel::Valid(m)) => m.certified == Some(false),
+            _ => false,
+        };
+        let width = p.raster.pixels;
         for (k, (i, m)) in valid(&cert).into_iter().enumerate() {
-            if m.certified != Some(true) || !(k % 23 == 0 || m.evaluations > 8) {
+            let next_to_hard = [i.wrapping_sub(1), i + 1, i.wrapping_sub(width), i + width].into_iter().any(hard);
+            if m.certified != Some(true) || !(k % 23 == 0 || m.evaluations > 8 || next_to_hard) {
                 continue;
             }
             bisected += (m.evaluations > 8) as usize;
+            near += next_to_hard as usize;
             let tt = cert.tt_at(i).unwrap();
             let n = nominal_at(tt, p.eps, p.mode).unwrap();
             let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
@@ -87,7 +96,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
             checked += 1;
         }
     }
-    assert!(checked >= 60 && bisected >= 10, "only {checked} pixels checked, {bisected} of them bisected");
+    assert!(checked >= 60 && bisected >= 5 && near >= 20, "only {checked} pixels checked, {bisected} of them bisected, {near} next to hard ones");
 }
 
 #[test]

@@ -96,53 +96,51 @@ struct Model {
 
 /// Bounds over the box of the model's error, all `>= 0`.
 struct Bounds {
-    /// `|tau - s^|` and `|d tau / d delta_j - d s^ / d delta_j|`.
+    /// `|tau - s^|` and, per axis, `|d tau / d delta_j - d s^ / d delta_j|`.
     tau: f64,
-    tau_slope: f64,
-    /// `|x - x^|` and `|d x / d delta_j - d x^ / d delta_j|` (Euclidean, in the plane).
+    tau_slope: V3,
+    /// `|x - x^|` and, per axis, `|d x / d delta_j - d x^ / d delta_j|` (Euclidean, in the plane).
     x: f64,
-    x_slope: f64,
+    x_slope: V3,
 }
 
 /// The sizes of the model's parts on the box, from which its remainders are bounded.
 struct Sizes {
-    /// `sum_i |C_i|` over the columns of `C = A^-1`, which bounds `|C y|` by
-    /// `max_i |y_i|` times it, and `min |b_i|`.
-    c: f64,
+    /// `|C_i|` for the columns of `C = A^-1` (`|C y| <= sum_i |C_i| |y_i|`), and `min |b_i|`.
+    c: V3,
     b_min: f64,
-    /// `|omega1| <= w1`, `|omega2| <= w2`, `|D omega1| <= d1`, `|D omega2| <= d2`.
+    /// `|omega1| <= w1`, `|omega2| <= w2`, `|D omega1| <= d1`, `|D omega2| <= d2` (operator
+    /// norms through Frobenius ones), `|d omega^ / d delta_j| <= slope[j]`.
     w1: f64,
     w2: f64,
     d1: f64,
     d2: f64,
+    slope: V3,
     /// `max |w0_i . v0_i|`: the nominal's closure, as rounded.
     closure: f64,
 }
 
-impl Bounds {
-    /// The remainders; `None` where the contraction argument fails.
-    fn new(eps: f64, z: &Sizes) -> Option<Self> {
+/// Per-leg bounds of the model's residual on the box, `|G_i(omega^(delta), delta)| <= res[i]`
+/// and `|d G_i / d delta_j| <= slope[i][j]`, and of the terms the tilt's model leaves out
+/// (`cross`, Euclidean, with its slopes).
+struct Residuals {
+    res: V3,
+    slope: [V3; 3],
+    cross: f64,
+    cross_slope: V3,
+}
+
+impl Residuals {
+    /// From norms alone: the products with `omega2` that the second order leaves, exp's
+    /// remainder beyond second order, the joint's rotation beyond second order, the
+    /// nominal's rounded closure; then the same terms differentiated.
+    fn crude(eps: f64, z: &Sizes) -> Self {
         let (w1, w2, d1, d2) = (z.w1, z.w2, z.d1, z.d2);
         let (w, d) = (w1 + w2, d1 + d2);
-        // |G_i(omega^, delta)|: the products with omega2 that the second order leaves,
-        // exp's remainder beyond second order, the joint's rotation beyond second order,
-        // and the nominal's rounded closure.
         let (e2, e3) = (eps * eps, eps * eps * eps);
         let res = 0.5 * w2 * (w + w1) + eps * w2 + 0.172 * w * w * w + 0.52 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
-        // Krawczyk on the ball of radius rho: |C G(omega^)| + kappa rho <= rho, where each row
-        // of D_omega G is within 1.5 |omega| + eps of A's, so kappa <= sum_i |C_i| (1.5 |omega| + eps).
-        let kappa_at = |radius: f64| z.c * (1.5 * (w + radius) + eps);
-        let rho = 1.05 * z.c * res / (1.0 - kappa_at(0.0));
-        let kappa = kappa_at(rho);
-        if !(kappa < 0.9) || !(z.c * res <= (1.0 - kappa) * rho) {
-            return None;
-        }
-        let wb = w + rho;
-        if !(wb < z.b_min) || !(wb <= 0.05) {
-            return None;
-        }
-        // |d G_i(omega^(delta), delta) / d delta_j|: the same terms differentiated.
-        let dres = 0.5 * (d2 * (w + w1) + w2 * (d + d1))
+        let cross_slope = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
+        let slope = cross_slope
             + w2
             + eps * d2
             + 0.53 * w * w * d
@@ -153,23 +151,128 @@ impl Bounds {
             + e2 / 2.0
             + 0.19 * e3 * d
             + eps * z.closure;
-        // D(omega - omega^) = -K^-1 Phi, |K^-1 y| <= |C y| / (1 - kappa).
-        let rho_slope = z.c * (dres + 1.7 * rho * d + 1.11 * rho) / (1.0 - kappa);
-        let slope = d + rho_slope;
-        let cross_terms = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
+        let sqrt2 = std::f64::consts::SQRT_2;
+        Residuals { res: [res; 3], slope: [[slope; 3]; 3], cross: sqrt2 * 0.5 * w2 * (w + w1), cross_slope: [sqrt2 * cross_slope; 3] }
+    }
+}
+
+impl Residuals {
+    /// Leg by leg, from the model's projections on each leg's axes (`legs[i]`: `w0_i`,
+    /// `v0_i`, `uw0_i`, `c_i`) and on the frame `(d0, e1, e2)`: the same terms as
+    /// [`Residuals::crude`], with `a_i . omega^ = -b_i delta_i - q_i` and
+    /// `w0 . [omega]^3 v0 = -|omega|^2 (a . omega)`. Next to singularities, where `omega^`
+    /// lies along the direction `A` nearly annuls, these are orders of magnitude below the
+    /// norm bounds.
+    fn refined(eps: f64, z: &Sizes, b: &V3, legs: &[[Projection; 4]; 3], q_sup: &V3, dq_sup: &[V3; 3], frame: [Projection; 3]) -> Self {
+        let w = z.w1 + z.w2;
+        let (e2, e3, ww, www) = (eps * eps, eps * eps * eps, w * w, w * w * w);
+        let mut res = [0.0; 3];
+        let mut slope = [[0.0; 3]; 3];
+        for i in 0..3 {
+            let [pw, pv, pu, pc] = &legs[i];
+            let ((wh, dwh), (vh, dvh), (uh, duh)) = (pw.hat(), pv.hat(), pu.hat());
+            let bi = b[i].abs();
+            let aw = bi * eps + q_sup[i];
+            // |uw0 . (E v0 - v0 - omega x v0)| and |w0 . (E v0 - v0)|.
+            let inner = 0.5 * (uh * vh + bi * ww) + 0.172 * www;
+            let wx = aw + 0.5 * wh * vh + 0.172 * www;
+            res[i] = 0.5 * (pw.two * vh + pw.one * pv.two)
+                + eps * pc.two
+                + ww * aw / 6.0
+                + ww * wh * vh / 24.0
+                + 0.0085 * ww * www
+                + eps * inner
+                + 0.5 * e2 * wx
+                + e3 / 6.0 * (bi + w)
+                + z.closure * (1.0 + e2 + ww);
+            for j in 0..3 {
+                let ind = if i == j { 1.0 } else { 0.0 };
+                let h = z.slope[j];
+                let daw = bi * ind + dq_sup[i][j];
+                let d_inner = 0.5 * (duh[j] * vh + uh * dvh[j] + 2.0 * bi * w * h) + 0.52 * ww * h;
+                let d_wx = daw + 0.5 * (dwh[j] * vh + wh * dvh[j]) + 0.52 * ww * h;
+                slope[i][j] = 0.5 * (pw.two_slope[j] * vh + pw.two * dvh[j] + pw.one_slope[j] * pv.two + pw.one * pv.two_slope[j])
+                    + ind * pc.two
+                    + eps * pc.two_slope[j]
+                    + (2.0 * w * h * aw + ww * daw) / 6.0
+                    + (2.0 * w * h * wh * vh + ww * (dwh[j] * vh + wh * dvh[j])) / 24.0
+                    + 0.043 * ww * ww * h
+                    + ind * inner
+                    + eps * d_inner
+                    + ind * eps * wx
+                    + 0.5 * e2 * d_wx
+                    + ind * 0.5 * e2 * (bi + w)
+                    + 0.19 * e3 * h
+                    + eps * z.closure;
+            }
+        }
+        // The tilt's model leaves out, in component k, (e_k . omega2)(d0 . omega^) / 2 +
+        // (e_k . omega1)(d0 . omega2) / 2.
+        let [pd, pe1, pe2] = &frame;
+        let (dh, ddh) = pd.hat();
+        let cross_of = |pe: &Projection| -> (f64, V3) {
+            (
+                0.5 * (pe.two * dh + pe.one * pd.two),
+                std::array::from_fn(|j| 0.5 * (pe.two_slope[j] * dh + pe.two * ddh[j] + pe.one_slope[j] * pd.two + pe.one * pd.two_slope[j])),
+            )
+        };
+        let ((c1, s1), (c2, s2)) = (cross_of(pe1), cross_of(pe2));
+        Residuals { res, slope, cross: c1.hypot(c2), cross_slope: std::array::from_fn(|j| s1[j].hypot(s2[j])) }
+    }
+}
+
+impl Bounds {
+    /// The remainders; `None` where the contraction argument fails.
+    fn new(eps: f64, z: &Sizes, r: &Residuals) -> Option<Self> {
+        let w = z.w1 + z.w2;
+        let c_sum = z.c[0] + z.c[1] + z.c[2];
+        // Krawczyk on the ball of radius rho: |C G(omega^)| + kappa rho <= rho, where each row
+        // of D_omega G is within 1.5 |omega| + eps of A's, so kappa <= sum_i |C_i| (1.5 |omega| + eps).
+        let c_res = z.c[0] * r.res[0] + z.c[1] * r.res[1] + z.c[2] * r.res[2];
+        let kappa_at = |radius: f64| c_sum * (1.5 * (w + radius) + eps);
+        let rho = 1.05 * c_res / (1.0 - kappa_at(0.0));
+        let kappa = kappa_at(rho);
+        if !(kappa < 0.9) || !(c_res <= (1.0 - kappa) * rho) {
+            return None;
+        }
+        let wb = w + rho;
+        if !(wb < z.b_min) || !(wb <= 0.05) {
+            return None;
+        }
+        // D(omega - omega^) = -K^-1 Phi, |K^-1 y| <= |C y| / (1 - kappa), where Phi is the
+        // derivative of the residual plus D G's change over the ball.
+        let rho_slope: V3 = std::array::from_fn(|j| {
+            let phi = |i: usize| r.slope[i][j] + 1.7 * rho * z.slope[j] + if i == j { 1.11 * rho } else { 0.0 };
+            (z.c[0] * phi(0) + z.c[1] * phi(1) + z.c[2] * phi(2)) / (1.0 - kappa)
+        });
         Some(Bounds {
             tau: rho + 0.17 * wb * wb * wb,
-            tau_slope: rho_slope + 0.55 * wb * wb * slope,
-            x: std::f64::consts::SQRT_2 * (1.11 * rho + 0.177 * w * w * w + 0.5 * w2 * (w + w1)),
-            x_slope: 1.11 * rho_slope + 1.2 * rho * d + 0.53 * w * w * d + std::f64::consts::SQRT_2 * cross_terms,
+            tau_slope: std::array::from_fn(|j| rho_slope[j] + 0.55 * wb * wb * (z.slope[j] + rho_slope[j])),
+            x: 1.11 * rho + 0.177 * w * w * w + r.cross,
+            x_slope: std::array::from_fn(|j| 1.11 * rho_slope[j] + 1.2 * rho * z.slope[j] + 0.53 * w * w * z.slope[j] + r.cross_slope[j]),
         })
+    }
+}
+
+/// Bounds of `y . omega1` and `y . omega2` on the box, with their slopes along each axis.
+struct Projection {
+    one: f64,
+    one_slope: V3,
+    two: f64,
+    two_slope: V3,
+}
+
+impl Projection {
+    /// `|y . omega^|` and its slopes.
+    fn hat(&self) -> (f64, V3) {
+        (self.one + self.two, std::array::from_fn(|j| self.one_slope[j] + self.two_slope[j]))
     }
 }
 
 impl Model {
     /// The model at the nominal of `n`; `None` where `A` is singular or ill-conditioned, or
     /// the remainder cannot be bounded.
-    fn new(n: &Nominal) -> Option<Self> {
+    fn new(n: &Nominal, refined: bool) -> Option<Self> {
         let eps = n.eps;
         let v0: [V3; 3] = n.v0.map(Into::into);
         let w0: [V3; 3] = n.w0.map(Into::into);
@@ -222,15 +325,15 @@ impl Model {
         let c_times = |y: [f64; 3]| col_norms[0] * y[0] + col_norms[1] * y[1] + col_norms[2] * y[2];
         let d2_cols = [0, 1, 2].map(|r| c_times([dq_sup[0][r], dq_sup[1][r], dq_sup[2][r]]));
         let sizes = Sizes {
-            c: c_sum,
+            c: col_norms,
             b_min: b[0].abs().min(b[1].abs()).min(b[2].abs()),
             w1: eps * (j_cols[0] + j_cols[1] + j_cols[2]),
             w2: c_times(q_sup),
             d1: norm(&j_cols),
             d2: norm(&d2_cols),
+            slope: std::array::from_fn(|k| j_cols[k] + d2_cols[k]),
             closure: (0..3).fold(0.0f64, |m, i| m.max(dot(&w0[i], &v0[i]).abs())),
         };
-        let bounds = Bounds::new(eps, &sizes)?;
         // The frame (d0, e1, e2 = d0 x e1): e1 normal to d0, from the base axis least
         // aligned with it.
         let d0: V3 = n.d0.into();
@@ -246,6 +349,24 @@ impl Model {
         let e1 = cross(&d0, &axis);
         let e1 = e1.map(|x| x / norm(&e1));
         let e2 = cross(&d0, &e1);
+        let residuals = if refined {
+            // |y . omega1| <= eps |J^T y|_1; y . omega2 = -(C^T y) . q.
+            let project = |y: &V3| -> Projection {
+                let l = jt(y);
+                let z = [dot(&cols[0], y).abs(), dot(&cols[1], y).abs(), dot(&cols[2], y).abs()];
+                Projection {
+                    one: eps * l1(&l),
+                    one_slope: l.map(f64::abs),
+                    two: dot(&z, &q_sup),
+                    two_slope: std::array::from_fn(|j| z[0] * dq_sup[0][j] + z[1] * dq_sup[1][j] + z[2] * dq_sup[2][j]),
+                }
+            };
+            let legs = std::array::from_fn(|i| [w0[i], v0[i], uw0[i], cross(&v0[i], &uw0[i])].map(|y| project(&y)));
+            Residuals::refined(eps, &sizes, &b, &legs, &q_sup, &dq_sup, [d0, e1, e2].map(|y| project(&y)))
+        } else {
+            Residuals::crude(eps, &sizes)
+        };
+        let bounds = Bounds::new(eps, &sizes, &residuals)?;
         // omega^ . f = (J^T f) . delta - sum_i (C^T f)_i q_i(delta).
         let quadratic = |f: &V3| -> Quadratic {
             let y = [dot(&cols[0], f), dot(&cols[1], f), dot(&cols[2], f)];
@@ -278,9 +399,9 @@ impl Model {
 /// The pixel of `n` with both maxima proven at vertices from the model; `None` where the
 /// model does not settle it.
 pub(super) fn settle(n: &Nominal, state: &PixelState) -> Option<PixelMax> {
-    let model = Model::new(n)?;
-    let twist = twist_max(n, state, &model)?;
-    let alpha = tilt_max(n, state, &model)?;
+    // Norm bounds first; next to singularities, the finer ones leg by leg.
+    let settled = |model: Model| Some((twist_max(n, state, &model)?, tilt_max(n, state, &model)?));
+    let (twist, alpha) = Model::new(n, false).and_then(settled).or_else(|| Model::new(n, true).and_then(settled))?;
     Some(pixel_max(n, state, (alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
 }
 
@@ -294,7 +415,7 @@ fn twist_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f6
     let eps = n.eps;
     let rows = row_sums(&model.h);
     for k in 0..3 {
-        if !(model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope) * (1.0 + MARGIN)) {
+        if !(model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope[k]) * (1.0 + MARGIN)) {
             return None;
         }
     }
@@ -319,8 +440,8 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
     let eps = n.eps;
     let (r1, r2) = (row_sums(&model.x1), row_sums(&model.x2));
     // |n . d(x - m delta)/d delta_j| <= slack[j] for every unit n; |x - m delta| <= spread.
-    let slack: V3 = std::array::from_fn(|j| 2.0 * eps * (r1[j] + r2[j]) + model.b.x_slope);
-    let spread = 0.5 * eps * (slack[0] + slack[1] + slack[2] - 3.0 * model.b.x_slope) + model.b.x;
+    let slack: V3 = std::array::from_fn(|j| 2.0 * eps * (r1[j] + r2[j]) + model.b.x_slope[j]);
+    let spread = eps * eps * (r1[0] + r1[1] + r1[2] + r2[0] + r2[1] + r2[2]) + model.b.x;
     // The model at the vertices, by opposite pairs: x^(-+eps s) = -+eps m s + eps^2 Q(s).
     let m = &model.m;
     let mut values = [(0.0, [0.0; 3]); 8];
@@ -419,14 +540,15 @@ mod tests {
     fn the_remainders_hold_on_the_box_and_are_not_vacuous() {
         let mut rnd = uniform(7);
         let raster = Raster { pixels: 31, theta_max: 90f64.to_radians() };
-        let (mut models, mut worst) = (0, [0.0f64; 4]);
+        let (mut models, mut worst, mut worst_refined) = (0, [0.0f64; 4], 0.0f64);
         for eps_deg in [0.01, 0.1, 1.0] {
             let eps = f64::to_radians(eps_deg);
             for sigma in [0.0, 60.0, 120.0f64] {
                 for i in 0..raster.len() {
                     let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
                     let Some(n) = nominal_at(TiltTorsion::new(phi, theta, sigma.to_radians()), eps, WorkingMode::HOME) else { continue };
-                    let Some(model) = Model::new(&n) else { continue };
+                    for refined in [false, true] {
+                    let Some(model) = Model::new(&n, refined) else { continue };
                     models += 1;
                     let b = &model.b;
                     for k in 0..12 {
@@ -436,6 +558,7 @@ mod tests {
                         let (s, xm) = modelled(&model, &d);
                         let x_err = (x[0] - xm[0]).hypot(x[1] - xm[1]);
                         assert!((tau - s).abs() <= b.tau, "tau {tau:e} model {s:e} bound {:e}", b.tau);
+                        worst_refined = worst_refined.max(if refined { (tau - s).abs() / b.tau } else { 0.0 });
                         assert!(x_err <= b.x, "x error {x_err:e} bound {:e}", b.x);
                         worst[0] = worst[0].max((tau - s).abs() / b.tau);
                         worst[1] = worst[1].max(x_err / b.x);
@@ -455,11 +578,12 @@ mod tests {
                             let fd = 1e-8 * (t_slope.abs() + x_slope[0].abs() + x_slope[1].abs());
                             let t_err = ((tu - td) / width - t_slope).abs();
                             let x_err = ((xu[0] - xd[0]) / width - x_slope[0]).hypot((xu[1] - xd[1]) / width - x_slope[1]);
-                            assert!(t_err <= b.tau_slope + fd, "tau slope error {t_err:e} bound {:e}", b.tau_slope);
-                            assert!(x_err <= b.x_slope + fd, "x slope error {x_err:e} bound {:e}", b.x_slope);
-                            worst[2] = worst[2].max(t_err / b.tau_slope);
-                            worst[3] = worst[3].max(x_err / b.x_slope);
+                            assert!(t_err <= b.tau_slope[j] + fd, "tau slope error {t_err:e} bound {:e}", b.tau_slope[j]);
+                            assert!(x_err <= b.x_slope[j] + fd, "x slope error {x_err:e} bound {:e}", b.x_slope[j]);
+                            worst[2] = worst[2].max(t_err / b.tau_slope[j]);
+                            worst[3] = worst[3].max(x_err / b.x_slope[j]);
                         }
+                    }
                     }
                 }
             }
@@ -468,7 +592,7 @@ mod tests {
         println!("{models} models");
         // The bounds are crude, but not by more than a few orders of magnitude: at the worst
         // sample the error is at least that fraction of its bound.
-        println!("worst error / bound: {worst:?}");
+        println!("worst error / bound: {worst:?}, refined tau {worst_refined}");
         assert!(worst.iter().all(|&w| w > 1e-3), "{worst:?}");
     }
 }
