@@ -263,6 +263,12 @@ struct Projection {
 }
 
 impl Projection {
+    /// The projection on `k y`, for `|k|` given.
+    fn scaled(&self, k: f64) -> Self {
+        let times = |v: &V3| v.map(|x| k * x);
+        Projection { one: k * self.one, one_slope: times(&self.one_slope), two: k * self.two, two_slope: times(&self.two_slope) }
+    }
+
     /// `|y . omega^|` and its slopes.
     fn hat(&self) -> (f64, V3) {
         (self.one + self.two, std::array::from_fn(|j| self.one_slope[j] + self.two_slope[j]))
@@ -289,7 +295,10 @@ impl Model {
         if !(c_sum <= 1e4) {
             return None;
         }
-        let b: V3 = std::array::from_fn(|i| dot(&uw0[i], &v0[i]));
+        // b_i = uw0_i . v0_i = -(u_i . a_i), and c_i = v0_i x uw0_i = u_i (v0_i . w0_i) -
+        // w0_i (v0_i . u_i) = -v0_i[i] w0_i: identities up to the rounding of the nominal's
+        // closure, which MARGIN covers.
+        let b: V3 = std::array::from_fn(|i| -a[i][i]);
         // J = -C diag(b) by columns; J^T f = (-b_k C_k . f)_k.
         let j: [V3; 3] = std::array::from_fn(|k| cols[k].map(|x| -b[k] * x));
         let jt = |f: &V3| -> V3 { [dot(&j[0], f), dot(&j[1], f), dot(&j[2], f)] };
@@ -300,12 +309,7 @@ impl Model {
         for i in 0..3 {
             let p = jt(&w0[i]);
             let q = jt(&v0[i]);
-            let s = jt(&cross(&v0[i], &uw0[i]));
-            let (lp, lq, ls) = (l1(&p), l1(&q), l1(&s));
-            q_sup[i] = eps * eps * (0.5 * lp * lq + ls);
-            for r in 0..3 {
-                dq_sup[i][r] = eps * (0.5 * (p[r].abs() * lq + q[r].abs() * lp) + s[r].abs() + if r == i { ls } else { 0.0 });
-            }
+            let s = p.map(|x| -v0[i][i] * x);
             let pq = |r: usize, t: usize| 0.25 * (p[r] * q[t] + q[r] * p[t]);
             let mut f = [pq(0, 0), pq(1, 1), pq(2, 2), pq(0, 1), pq(0, 2), pq(1, 2)];
             // delta_i (S . delta): S_i on the diagonal, S_k / 2 on the off-diagonal (i, k).
@@ -318,6 +322,10 @@ impl Model {
             for k in (0..3).filter(|&k| k != i) {
                 f[off(k)] += 0.5 * s[k];
             }
+            // |q_i| <= eps^2 sum_jk |F_jk| and |d q_i / d delta_j| = 2 |(F delta)_j|.
+            let rows = row_sums(&f);
+            q_sup[i] = eps * eps * (rows[0] + rows[1] + rows[2]);
+            dq_sup[i] = rows.map(|r| 2.0 * eps * r);
             forms[i] = f;
         }
         let j_cols = [0, 1, 2].map(|k| b[k].abs() * col_norms[k]);
@@ -361,7 +369,11 @@ impl Model {
                     two_slope: std::array::from_fn(|j| z[0] * dq_sup[0][j] + z[1] * dq_sup[1][j] + z[2] * dq_sup[2][j]),
                 }
             };
-            let legs = std::array::from_fn(|i| [w0[i], v0[i], uw0[i], cross(&v0[i], &uw0[i])].map(|y| project(&y)));
+            let legs = std::array::from_fn(|i| {
+                let [pw, pv, pu] = [w0[i], v0[i], uw0[i]].map(|y| project(&y));
+                let pc = pw.scaled(v0[i][i].abs());
+                [pw, pv, pu, pc]
+            });
             Residuals::refined(eps, &sizes, &b, &legs, &q_sup, &dq_sup, [d0, e1, e2].map(|y| project(&y)))
         } else {
             Residuals::crude(eps, &sizes)
@@ -400,8 +412,8 @@ impl Model {
 /// model does not settle it.
 pub(super) fn settle(n: &Nominal, state: &PixelState) -> Option<PixelMax> {
     // Norm bounds first; next to singularities, the finer ones leg by leg.
-    let settled = |model: Model| Some((twist_max(n, state, &model)?, tilt_max(n, state, &model)?));
-    let (twist, alpha) = Model::new(n, false).and_then(settled).or_else(|| Model::new(n, true).and_then(settled))?;
+    let settled = |model: &Model| Some((twist_max(n, state, model)?, tilt_max(n, state, model)?));
+    let (twist, alpha) = Model::new(n, false).and_then(|m| settled(&m)).or_else(|| Model::new(n, true).and_then(|m| settled(&m)))?;
     Some(pixel_max(n, state, (alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
 }
 
