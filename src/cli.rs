@@ -53,11 +53,11 @@ pub struct SweepArgs {
     /// Joint-error half-width eps, degrees: each actuated joint errs within +-eps.
     #[arg(long, default_value_t = 0.01, value_parser = parse_eps, allow_hyphen_values = true)]
     pub eps: f64,
-    /// Grid samples per joint N (both ends included), 2 to 501.
+    /// Grid samples per joint N (both ends included), 2 to 501 (`--method grid`).
     #[arg(long, default_value_t = 11, value_parser = parse_samples)]
     pub samples: usize,
     /// Maximisation method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Grid)]
+    #[arg(long, value_enum, default_value_t = MethodArg::Certified)]
     pub method: MethodArg,
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
     #[arg(long, default_value_t = 1e-4, value_parser = parse_tol)]

@@ -393,8 +393,10 @@ fn log_all_modes(
 }
 
 fn report_line(s: &SliceStats, wall_s: f64) -> String {
+    // Certified sweeps also count the pixels whose gap could not be closed.
+    let uncertified = s.uncertified.map_or(String::new(), |u| format!("  uncertified {u:>5}"));
     format!(
-        "σ = {:>4}°  α_max: max {:.4}° mean {:.4}°  β_max: max {:.4}° mean {:.4}°  singular {:>5}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
+        "σ = {:>4}°  α_max: max {:.4}° mean {:.4}°  β_max: max {:.4}° mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
         s.sigma_deg,
         s.alpha_max_deg.max,
         s.alpha_max_deg.mean,

@@ -113,7 +113,7 @@ fn sweep_summary_has_the_documented_schema() {
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
     rotacc()
-        .args(["sweep", "--no-file", "--quiet", "--sigma=-30,0,120", "--pixels", "21", "--samples", "3"])
+        .args(["sweep", "--no-file", "--quiet", "--sigma=-30,0,120", "--pixels", "21", "--method", "grid", "--samples", "3"])
         .args(["--summary", sum.to_str().unwrap()])
         .assert()
         .success();
@@ -147,6 +147,22 @@ fn sweep_summary_has_the_documented_schema() {
 }
 
 #[test]
+fn the_default_method_is_certified() {
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    rotacc().args(["--no-file", "--quiet", "--sigma", "0", "--pixels", "21", "--summary", sum.to_str().unwrap()]).assert().success();
+    let v = summary(&sum);
+    assert_eq!(v["parameters"]["method"], "certified");
+    assert_eq!(v["parameters"]["tol"], 1e-4);
+    assert_eq!(v["parameters"]["budget"], 256);
+    assert!(v["parameters"]["samples"].is_null());
+    let s = &v["slices"][0];
+    // A few pixels next to the singular crosses are left uncertified, and counted.
+    let (uncertified, valid) = (s["uncertified"].as_u64().unwrap(), s["pixels"]["valid"].as_u64().unwrap());
+    assert!(uncertified < valid / 20, "{uncertified} of {valid}");
+}
+
+#[test]
 fn a_failed_run_leaves_earlier_output_alone() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("keep.rrd");
@@ -169,7 +185,7 @@ fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
     let bin = assert_cmd::cargo::cargo_bin("rotacc");
     // A sweep long enough to be interrupted (tens of seconds).
     let mut child = std::process::Command::new(bin)
-        .args(["-q", "--samples", "101", "--sigma", "0", "-o", out.to_str().unwrap()])
+        .args(["-q", "--method", "grid", "--samples", "101", "--sigma", "0", "-o", out.to_str().unwrap()])
         .spawn()
         .unwrap();
     let partial = || std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).any(|e| e.file_name().to_string_lossy().contains(".partial-"));

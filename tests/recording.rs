@@ -10,6 +10,7 @@ use rotacc::sweep::{Grid, Raster, SweepParams, sweep_slice};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// The paper's grid (N = 3), unless a test names another method.
 const ARGS: [&str; 8] = ["--sigma", "0,120", "--pixels", "31", "--samples", "3", "--eps", "0.02"];
 
 fn record(path: &Path) {
@@ -17,7 +18,8 @@ fn record(path: &Path) {
 }
 
 fn record_with(path: &Path, extra: &[&str]) {
-    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(extra).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
+    let method: &[&str] = if extra.contains(&"--method") { &[] } else { &["--method", "grid"] };
+    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(method).args(extra).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
 }
 
 /// Records into a fresh temporary directory (kept alive by the returned handle) and decodes.
