@@ -114,18 +114,27 @@ pub fn camera_axis() -> SymmetryAxis {
 /// assert_relative_eq!(home, nalgebra::Rotation3::identity(), epsilon = 1e-15);
 /// ```
 pub fn orientation_from_tt(tt: TiltTorsion) -> Rotation3<f64> {
-    orientation_from_tt_sines(tt, tt.phi.sin_cos(), tt.theta.sin_cos())
+    let phi = tt.phi.sin_cos();
+    orientation_from_parts(&tt_pixel_part(phi, tt.theta.sin_cos()), phi, (tt.sigma - SIGMA0).sin_cos())
 }
 
-/// [`orientation_from_tt`] with `phi.sin_cos()` and `theta.sin_cos()` given: the sweep
-/// computes those once per pixel for all its slices.
-pub(crate) fn orientation_from_tt_sines(tt: TiltTorsion, phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Rotation3<f64> {
-    // R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - phi - sigma0): one product less, and
-    // the sweep calls this once per pixel.
-    let q = tt_frame();
-    let shifted = TiltTorsion { sigma: tt.sigma - SIGMA0, ..tt };
-    let r = TiltTorsion::rotation_from_sines(phi_sin_cos, theta_sin_cos, (shifted.sigma - shifted.phi).sin_cos());
-    Rotation3::from_matrix_unchecked(q.matrix() * r.matrix() * q.matrix().transpose())
+/// The part of [`orientation_from_tt`] that does not depend on sigma, `Q Rz(phi) Ry(theta)`,
+/// from `phi.sin_cos()` and `theta.sin_cos()`: the sweep computes it once per pixel for all
+/// its slices.
+pub(crate) fn tt_pixel_part((sp, cp): (f64, f64), (st, ct): (f64, f64)) -> Matrix3<f64> {
+    // Rz(phi) Ry(theta) = [[cp ct, -sp, cp st], [sp ct, cp, sp st], [-st, 0, ct]].
+    tt_frame().matrix() * Matrix3::new(cp * ct, -sp, cp * st, sp * ct, cp, sp * st, -st, 0.0, ct)
+}
+
+/// [`orientation_from_tt`] from its pixel part, `phi.sin_cos()` and
+/// `(sigma - sigma0).sin_cos()`: `R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - sigma0 - phi)`,
+/// the last turn's sines from the angle difference, so that a pixel of a slice costs no
+/// trigonometric call.
+pub(crate) fn orientation_from_parts(part: &Matrix3<f64>, (sp, cp): (f64, f64), (ss, cs): (f64, f64)) -> Rotation3<f64> {
+    let (s, c) = (ss * cp - cs * sp, cs * cp + ss * sp);
+    let (c0, c1) = (part.column(0), part.column(1));
+    let turned = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, part.column(2).into_owned()]);
+    Rotation3::from_matrix_unchecked(turned * tt_frame().matrix().transpose())
 }
 
 /// T&T angles of a platform orientation: those of `R_TT = Q^T R Q Rz(sigma0)`.

@@ -17,7 +17,7 @@ pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, Pixel
 pub use raster::Raster;
 pub use stats::SliceStats;
 
-use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_tt, orientation_from_tt_sines};
+use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_parts, orientation_from_tt, tt_pixel_part};
 use crate::tilt_torsion::TiltTorsion;
 use rayon::prelude::*;
 
@@ -132,26 +132,25 @@ fn nominal_of(r: &nalgebra::Rotation3<f64>, eps: f64, mode: WorkingMode) -> Opti
     Nominal::new(r, eps, mode.signs(), &AXIS)
 }
 
-/// A pixel's `(phi, theta)` with their sines and cosines, the same in every slice.
+/// What a pixel's nominal orientation shares with every slice: `phi.sin_cos()` and the
+/// part that does not depend on sigma (see `tt_pixel_part`).
 #[derive(Clone, Copy, Debug)]
 struct PixelAngles {
-    phi: f64,
-    theta: f64,
     phi_sin_cos: (f64, f64),
-    theta_sin_cos: (f64, f64),
+    part: nalgebra::Matrix3<f64>,
 }
 
 impl PixelAngles {
-    /// [`nominal_at`] for this pixel at torsion `sigma`, to the bit.
-    fn nominal(&self, sigma: f64, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-        nominal_of(&orientation_from_tt_sines(TiltTorsion::new(self.phi, self.theta, sigma), self.phi_sin_cos, self.theta_sin_cos), eps, mode)
+    /// [`nominal_at`] for this pixel at torsion `sigma`, given as `(sigma - sigma0).sin_cos()`, to the bit.
+    fn nominal(&self, shifted_sigma: (f64, f64), eps: f64, mode: WorkingMode) -> Option<Nominal> {
+        nominal_of(&orientation_from_parts(&self.part, self.phi_sin_cos, shifted_sigma), eps, mode)
     }
 }
 
 /// The angles of every pixel of `raster` (`None` outside the disc), computed once for all
-/// the slices of a sweep (an arctangent and two sines per pixel, about 7 % of a certified
-/// pixel). The last raster's table stays allocated, one per process whatever the number of
-/// slices: 56 bytes a pixel, 1.8 MB at P = 181.
+/// the slices of a sweep (an arctangent, two sines and a matrix product per pixel: a sixth
+/// of a certified pixel's cost). The last raster's table stays allocated, one per process
+/// whatever the number of slices: 96 bytes a pixel, 3.1 MB at P = 181.
 fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
     type Table = std::sync::Arc<Vec<Option<PixelAngles>>>;
     static LAST: std::sync::Mutex<Option<(Raster, Table)>> = std::sync::Mutex::new(None);
@@ -166,7 +165,10 @@ fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
         (0..raster.len())
             .into_par_iter()
             .map(|index| {
-                raster.phi_theta_at(index).map(|(phi, theta)| PixelAngles { phi, theta, phi_sin_cos: phi.sin_cos(), theta_sin_cos: theta.sin_cos() })
+                raster.phi_theta_at(index).map(|(phi, theta)| {
+                    let phi_sin_cos = phi.sin_cos();
+                    PixelAngles { phi_sin_cos, part: tt_pixel_part(phi_sin_cos, theta.sin_cos()) }
+                })
             })
             .collect(),
     );
@@ -184,6 +186,7 @@ pub fn sweep_slice(
 ) -> Slice {
     let raster = params.raster;
     let sigma = sigma_deg.to_radians();
+    let shifted_sigma = (sigma - crate::agile_eye::SIGMA0).sin_cos();
     let angles = pixel_angles(raster);
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
@@ -192,7 +195,7 @@ pub fn sweep_slice(
             let pixel = match &angles[index] {
                 None => Pixel::Outside,
                 Some(pixel) => {
-                    match pixel.nominal(sigma, params.eps, params.mode) {
+                    match pixel.nominal(shifted_sigma, params.eps, params.mode) {
                         None => Pixel::Singular,
                         Some(nominal) => match method.maximize(&nominal) {
                             Ok(m) => Pixel::Valid(m),
