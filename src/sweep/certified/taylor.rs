@@ -380,12 +380,12 @@ impl Model {
         };
         let bounds = Bounds::new(eps, &sizes, &residuals)?;
         // omega^ . f = (J^T f) . delta - sum_i (C^T f)_i q_i(delta).
-        let quadratic = |f: &V3| -> Quadratic {
+        // With y = C^T f, J^T f = -b y.
+        let parts = |f: &V3| -> (V3, Quadratic) {
             let y = [dot(&cols[0], f), dot(&cols[1], f), dot(&cols[2], f)];
-            std::array::from_fn(|e| -(y[0] * forms[0][e] + y[1] * forms[1][e] + y[2] * forms[2][e]))
+            ([0, 1, 2].map(|k| -b[k] * y[k]), std::array::from_fn(|e| -(y[0] * forms[0][e] + y[1] * forms[1][e] + y[2] * forms[2][e])))
         };
-        let (g, l1v, l2v) = (jt(&d0), jt(&e1), jt(&e2));
-        let (h, h1, h2) = (quadratic(&d0), quadratic(&e1), quadratic(&e2));
+        let ((g, h), (l1v, h1), (l2v, h2)) = (parts(&d0), parts(&e1), parts(&e2));
         // x^ = (p2 + p1 s / 2, -p1 + p2 s / 2), p_k = omega^ . e_k, s = omega^ . d0.
         let half_product = |l: &V3| -> Quadratic {
             let e = |r: usize, t: usize| 0.25 * (l[r] * g[t] + l[t] * g[r]);
