@@ -1,7 +1,8 @@
 //! The whole box at once, from a second-order Taylor model of the DK at the nominal pose
 //! with proven remainders on its values and first derivatives: where those settle both
-//! measures, the pixel costs two to four DK solves and a few hundred flops, with no
-//! enclosure and no bisection.
+//! measures, the pixel costs two DK solves (rarely three or four) and about 2,000
+//! instructions of model, with no enclosure and no bisection. At eps = 0.01 deg that is
+//! 98.9 % of the default sweep's pixels (95.0 % at sigma = 120).
 //!
 //! **The model.** The platform is `v_i = exp([omega]) v0_i`, with `omega` the rotation vector
 //! of `R R0^T` (base frame); leg `i` closes where
@@ -13,15 +14,22 @@
 //!   `q_i = (w0_i . omega1)(v0_i . omega1) / 2 + delta_i (c_i . omega1)`, `c_i = v0_i x uw0_i`.
 //!
 //! **The remainder.** At `omega^ = omega1 + omega2` every `|G_i|` is of third order, bounded
-//! term by term (`Bounds::new`). With `C = A^-1` (as computed) and `kappa` bounding
-//! `|I - C D_omega G|` on the ball of radius `rho = 2 |C| |G(omega^)|` about `omega^`,
-//! `kappa <= 1/2` makes `omega -> omega - C G` a contraction of that ball (Krawczyk): the DK
-//! has exactly one solution in it, continuous in `delta` from the nominal, and no leg gets
-//! near a singularity there (`|u_i x v_i| >= |b_i| - |omega|`), so it is the branch the
-//! sign-matched closed form returns, and `|omega - omega^| <= rho` on the whole box.
-//! Differentiating `G(omega(delta), delta) = 0` bounds the derivatives the same way:
-//! `D(omega - omega^) = -K^-1 Phi` with `|K^-1| <= 2 |C|` and `Phi` the derivative of the
-//! model's residual, of second order (`rho'`).
+//! term by term (`Residuals`). With `C = A^-1` (as computed), `|C y| <= sum_i |C_i| |y_i|`
+//! over its columns, and `kappa = sum_i |C_i| (1.5 |omega| + eps)` bounding `|I - C D_omega G|`
+//! on a ball of radius `rho` about `omega^` (each row of `D_omega G` is within that of `A`'s),
+//! `|C G(omega^)| + kappa rho <= rho` with `kappa < 1` makes `omega -> omega - C G` a
+//! contraction of the ball (Krawczyk): the DK has exactly one solution in it, continuous in
+//! `delta` from the nominal, and no leg gets near a singularity there
+//! (`|u_i x v_i| >= |b_i| - |omega|`), so it is the branch the sign-matched closed form
+//! returns, and `|omega - omega^| <= rho` on the whole box. Differentiating
+//! `G(omega(delta), delta) = 0` bounds the derivatives the same way:
+//! `D(omega - omega^) = -K^-1 Phi` with `|K^-1 y| <= |C y| / (1 - kappa)` and `Phi` the
+//! derivative of the model's residual, of second order. The residual is bounded from norms
+//! first; where that settles nothing, leg by leg from the model's own projections on each
+//! leg's axes, which next to singularities (where `omega^` lies along the direction `A`
+//! nearly annuls) is orders of magnitude finer. Tested against the DK at random offsets of
+//! the box: the worst sampled error is 0.16 of its bound for the values and 0.43 for the
+//! slopes.
 //!
 //! **The measures.** The twist `tau = 2 atan(tan(|omega|/2) / |omega| (omega . d0))` differs
 //! from `s = omega . d0` by third-order terms, and its gradient from `d0` by at most
@@ -37,7 +45,14 @@
 //! columns `m_j` of the linear part) its maximum is at a vertex, so below the largest `|x|`
 //! of a vertex; on those arcs it is below the support of the zonotope `M box` plus the
 //! model's quadratic part and remainder. When that bound falls short of the best vertex's
-//! `|x|`, that vertex is the maximum, exactly.
+//! `|x|`, that vertex is the maximum, exactly. So both maxima are attained at vertices,
+//! with `upper = lower`, as on the whole-box enclosures' exact path.
+//!
+//! Rounding: `A`'s rows are unit vectors, and the model is used only where
+//! `sum_i |C_i| <= 1e4`, so the rounding of `C` and of the identities used for `b_i` and
+//! `c_i` (which hold up to the nominal's rounded closure `w0_i . v0_i`) stays many orders of
+//! magnitude below the relative margin `MARGIN` of every inequality, as elsewhere in the
+//! certified method.
 //!
 //! Any failed condition hands the pixel to the enclosures and the branch and bound, which
 //! give the same answer where both apply.
