@@ -244,7 +244,8 @@ impl Bounds {
         // Krawczyk on the ball of radius rho: |C G(omega^)| + kappa rho <= rho, where each row
         // of D_omega G is within 1.5 |omega| + eps of A's, so kappa <= sum_i |C_i| (1.5 |omega| + eps).
         let c_res = z.c[0] * r.res[0] + z.c[1] * r.res[1] + z.c[2] * r.res[2];
-        let kappa_at = |radius: f64| c_sum * (1.5 * (w + radius) + eps);
+        // (Plus |I - C A|, rounding-level: below 3 cond(A) 2^-52 < 1e-11.)
+        let kappa_at = |radius: f64| c_sum * (1.5 * (w + radius) + eps) + 1e-11;
         let rho = 1.05 * c_res / (1.0 - kappa_at(0.0));
         let kappa = kappa_at(rho);
         if !(kappa < 0.9) || !(c_res <= (1.0 - kappa) * rho) {
@@ -441,10 +442,9 @@ fn vertex(eps: f64, s: &V3) -> [f64; 3] {
 fn twist_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64; 3])> {
     let eps = n.eps;
     let rows = row_sums(&model.h);
-    for k in 0..3 {
-        if !(model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope[k]) * (1.0 + MARGIN)) {
-            return None;
-        }
+    let monotone = |k: usize| model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope[k]) * (1.0 + MARGIN);
+    if !(monotone(0) && monotone(1) && monotone(2)) {
+        return None;
     }
     let signs = model.g.map(f64::signum);
     let (up, down) = (vertex(eps, &signs), vertex(-eps, &signs));
