@@ -1355,6 +1355,47 @@ mod tests {
     }
 
     #[test]
+    fn the_taylor_model_and_the_enclosures_agree_where_both_certify() {
+        // Two independent proofs: where the model settles a pixel, the enclosures and the
+        // search (run without it) must find the same vertices and values where they settle
+        // it exactly, and bounds that contain the model's value where they only close the gap.
+        let raster = Raster { pixels: 41, theta_max: 90f64.to_radians() };
+        let m = Certified::default();
+        let (mut exact, mut bracketed) = (0, 0);
+        for (sigma, eps_deg) in [(0.0, 0.01), (120.0, 0.01f64), (60.0, 0.1), (120.0, 0.1)] {
+            for i in 0..raster.len() {
+                let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
+                let Some(n) = nominal_at(TiltTorsion::new(phi, theta, f64::to_radians(sigma)), eps_deg.to_radians(), WorkingMode::HOME) else { continue };
+                let Some(model) = taylor::settle(&n, &PixelState::new(&n)) else { continue };
+                let state = PixelState::new(&n);
+                let other = match settle_whole_box(&n, &state) {
+                    WholeBox::Settled(p) => p,
+                    WholeBox::Open(root) => match m.search_pixel(&n, &state, root.as_ref()) {
+                        Ok(p) => p,
+                        Err(_) => continue,
+                    },
+                };
+                if other.certified != Some(true) {
+                    continue;
+                }
+                for (t, o) in [(model.alpha, other.alpha), (model.beta, other.beta)] {
+                    assert_eq!(t.upper, Some(t.value), "the model proves its maxima exactly");
+                    let upper = o.upper.unwrap();
+                    if upper == o.value {
+                        // The same value; where two vertices tie exactly, perhaps at the other.
+                        assert!(t.value == o.value || (t.value - o.value).abs() <= 1e-15 * o.value, "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        exact += 1;
+                    } else {
+                        assert!(o.value <= t.value * (1.0 + 1e-12) && t.value <= upper * (1.0 + 1e-12), "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        bracketed += 1;
+                    }
+                }
+            }
+        }
+        assert!(exact > 3000 && bracketed > 0, "{exact} exact, {bracketed} bracketed");
+    }
+
+    #[test]
     fn the_continuation_bounds_hold_on_regions_near_their_limit() {
         // Regions up to 64 times the box, where the continuation is tight: every sampled
         // configuration must stay within the rotation bound of the center's, keep its B_ii

@@ -494,7 +494,8 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
             continue;
         }
         let s = sample(n, state, v).ok()?;
-        if s.sin_alpha > top.sin_alpha {
+        // By the reported angle: vertices that tie exactly can differ in its last bit.
+        if s.sin_alpha > top.sin_alpha || (s.sin_alpha == top.sin_alpha && s.alpha() > top.alpha()) {
             top = s;
         }
     }
