@@ -303,7 +303,8 @@ impl Model {
         // C = A^-1 by columns: the cofactors over the determinant.
         let cof = [cross(&a[1], &a[2]), cross(&a[2], &a[0]), cross(&a[0], &a[1])];
         let det = dot(&a[0], &cof[0]);
-        let cols = cof.map(|k| k.map(|x| x / det));
+        let inv_det = 1.0 / det;
+        let cols = cof.map(|k| k.map(|x| x * inv_det));
         let col_norms = cols.map(|k| norm(&k));
         let c_sum = col_norms[0] + col_norms[1] + col_norms[2];
         // The rows of A are unit vectors (v0_i normal to w0_i): below this condition number
@@ -469,7 +470,8 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
     // |n . d(x - m delta)/d delta_j| <= slack[j] for every unit n; |x - m delta| <= spread.
     let slack: V3 = std::array::from_fn(|j| 2.0 * eps * (r1[j] + r2[j]) + model.b.x_slope[j]);
     let spread = eps * eps * (r1[0] + r1[1] + r1[2] + r2[0] + r2[1] + r2[2]) + model.b.x;
-    // The model at the vertices, by opposite pairs: x^(-+eps s) = -+eps m s + eps^2 Q(s).
+    // The model at the vertices (squared norms), by opposite pairs:
+    // x^(-+eps s) = -+eps m s + eps^2 Q(s).
     let m = &model.m;
     let mut values = [(0.0, [0.0; 3]); 8];
     let mut best = 0;
@@ -477,20 +479,47 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
         let s = [1.0, if k & 1 == 1 { 1.0 } else { -1.0 }, if k & 2 == 2 { 1.0 } else { -1.0 }];
         let lin = [0, 1].map(|c| eps * (m[0][c] + s[1] * m[1][c] + s[2] * m[2][c]));
         let quad = [at_signs(&model.x1, &s), at_signs(&model.x2, &s)].map(|q| eps * eps * q);
-        let norm = |sign: f64| ((sign * lin[0] + quad[0]).powi(2) + (sign * lin[1] + quad[1]).powi(2)).sqrt();
-        values[2 * k] = (norm(1.0), vertex(eps, &s));
-        values[2 * k + 1] = (norm(-1.0), vertex(-eps, &s));
+        let norm2 = |sign: f64| (sign * lin[0] + quad[0]).powi(2) + (sign * lin[1] + quad[1]).powi(2);
+        values[2 * k] = (norm2(1.0), vertex(eps, &s));
+        values[2 * k + 1] = (norm2(-1.0), vertex(-eps, &s));
     }
     for (k, value) in values.iter().enumerate() {
         if value.0 > values[best].0 {
             best = k;
         }
     }
+    // Off the arcs where some n . x is not monotone, the maximum is at a vertex; on the arc
+    // about the normal of m_j it is below the zonotope's support (largest at an end of the
+    // arc, up to 1 / cos) plus the spread. At the ends n = cos (m_j^perp) +- sin (m_j) / |m_j|,
+    // support / cos = eps sum_k |m_j x m_k +- tan (m_j . m_k)| / |m_j|. Checked first
+    // against the model's best vertex, so that a failure costs no DK solve.
+    let cross = |j: usize, k: usize| m[j][0] * m[k][1] - m[j][1] * m[k][0];
+    let dots = |j: usize, k: usize| m[j][0] * m[k][0] + m[j][1] * m[k][1];
+    let mut arcs = f64::NEG_INFINITY;
+    for j in 0..3 {
+        let len = dots(j, j).sqrt();
+        let inv = 1.0 / len;
+        let sin = slack[j] * inv;
+        if !(sin <= 0.5) {
+            return None;
+        }
+        let tan = sin / (1.0 - sin * sin).sqrt();
+        let end = |t: f64| (0..3).map(|k| (cross(j, k) + t * dots(j, k)).abs()).sum::<f64>();
+        arcs = arcs.max(eps * inv * end(tan).max(end(-tan)));
+    }
+    let arcs = arcs + spread;
+    if !(arcs + model.b.x < values[best].0.sqrt() * (1.0 - MARGIN)) {
+        return None;
+    }
     // Every other vertex below the best one's sampled value, by the model or by its own
     // sample (the best so far only grows, so earlier verdicts stand).
     let mut top = sample(n, state, values[best].1).ok()?;
-    for &(x, v) in &values {
-        if v == top.offsets || x + model.b.x < top.sin_alpha * (1.0 - MARGIN) {
+    let below = |x2: f64, top: f64| {
+        let room = top * (1.0 - MARGIN) - model.b.x;
+        room > 0.0 && x2 < room * room
+    };
+    for &(x2, v) in &values {
+        if v == top.offsets || below(x2, top.sin_alpha) {
             continue;
         }
         let s = sample(n, state, v).ok()?;
@@ -499,23 +528,8 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
             top = s;
         }
     }
-    // Off the arcs where some n . x is not monotone, the maximum is at a vertex; on them it
-    // is below the zonotope's support (largest at an end of the arc, up to 1 / cos) plus
-    // the spread.
-    let support = |u: &[f64; 2]| eps * [0, 1, 2].iter().map(|&j| (u[0] * m[j][0] + u[1] * m[j][1]).abs()).sum::<f64>();
-    for j in 0..3 {
-        let len = (m[j][0] * m[j][0] + m[j][1] * m[j][1]).sqrt();
-        let sin = slack[j] / len;
-        if !(sin <= 0.5) {
-            return None;
-        }
-        let cos = (1.0 - sin * sin).sqrt();
-        let (along, normal) = ([m[j][0] / len, m[j][1] / len], [-m[j][1] / len, m[j][0] / len]);
-        let end = |t: f64| [normal[0] * cos + t * along[0] * sin, normal[1] * cos + t * along[1] * sin];
-        let arc = support(&end(1.0)).max(support(&end(-1.0))) / cos + spread;
-        if !(arc < top.sin_alpha * (1.0 - MARGIN)) {
-            return None;
-        }
+    if !(arcs < top.sin_alpha * (1.0 - MARGIN)) {
+        return None;
     }
     Some((top.alpha(), top.offsets))
 }
