@@ -496,10 +496,10 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
     let cross = |j: usize, k: usize| m[j][0] * m[k][1] - m[j][1] * m[k][0];
     let dots = |j: usize, k: usize| m[j][0] * m[k][0] + m[j][1] * m[k][1];
     let mut arcs = f64::NEG_INFINITY;
-    for j in 0..3 {
+    for (j, slack) in slack.iter().enumerate() {
         let len = dots(j, j).sqrt();
         let inv = 1.0 / len;
-        let sin = slack[j] * inv;
+        let sin = slack * inv;
         if !(sin <= 0.5) {
             return None;
         }
