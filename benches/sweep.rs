@@ -52,10 +52,13 @@ fn default_sweep_corners(bencher: divan::Bencher) {
 }
 
 /// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's),
-/// with the default budget of 256 regions per measure and pixel, and with 16.
+/// with the default budget of 256 regions per measure and pixel, and with 16. Like the
+/// others, one untimed sweep first (it counts the DK solves): the first sweep of a process
+/// also builds the raster's table of pixel angles, which the timed ones share.
 #[divan::bench(sample_count = 15, sample_size = 1, args = [256, 16])]
 fn default_sweep_certified(bencher: divan::Bencher, budget: usize) {
     let p = params(181);
     let m = rotacc::sweep::Certified { budget, ..rotacc::sweep::Certified::default() };
-    bencher.bench(|| run(&p, &m));
+    let evaluations = run(&p, &m);
+    bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &m));
 }
