@@ -1173,7 +1173,8 @@ pub fn settled_by_model(n: &Nominal) -> bool {
 }
 
 /// Whether the certified method settles the pixel of `n` on the whole box, both measures'
-/// maxima proven at vertices without bisection: for diagnostics and tests.
+/// maxima proven at vertices without bisection (by the Taylor model or the whole box's
+/// enclosure): for diagnostics and tests.
 pub fn settled_on_whole_box(n: &Nominal) -> bool {
     let state = PixelState::new(n);
     taylor::settle(n, &state).is_some() || matches!(settle_whole_box(n, &state), WholeBox::Settled(_))
