@@ -492,7 +492,7 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
     // about the normal of m_j it is below the zonotope's support (largest at an end of the
     // arc, up to 1 / cos) plus the spread. At the ends n = cos (m_j^perp) +- sin (m_j) / |m_j|,
     // support / cos = eps sum_k |m_j x m_k +- tan (m_j . m_k)| / |m_j|. Checked first
-    // against the model's best vertex, so that a failure costs no DK solve.
+    // against the most any vertex can attain, so that a sure failure costs no DK solve.
     let cross = |j: usize, k: usize| m[j][0] * m[k][1] - m[j][1] * m[k][0];
     let dots = |j: usize, k: usize| m[j][0] * m[k][0] + m[j][1] * m[k][1];
     let mut arcs = f64::NEG_INFINITY;
@@ -508,7 +508,7 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64
         arcs = arcs.max(eps * inv * end(tan).max(end(-tan)));
     }
     let arcs = arcs + spread;
-    if !(arcs + model.b.x < values[best].0.sqrt() * (1.0 - MARGIN)) {
+    if !(arcs < (values[best].0.sqrt() + model.b.x) * (1.0 - MARGIN)) {
         return None;
     }
     // Every other vertex below the best one's sampled value, by the model or by its own
