@@ -2,7 +2,9 @@
 //! with proven remainders on its values and first derivatives: where those settle both
 //! measures, the pixel costs two DK solves (rarely three or four) and about 2,000
 //! instructions of model, with no enclosure and no bisection. At eps = 0.01 deg that is
-//! 98.9 % of the default sweep's pixels (95.0 % at sigma = 120).
+//! 98.9 % of the default sweep's pixels (95.0 % at sigma = 120); at 0.1 deg 82 to 99 % of a
+//! slice's, at 1 deg 12 to 58 %. It applies while the platform turns by at most
+//! `W_MAX = 0.2` rad over the box.
 //!
 //! **The model.** The platform is `v_i = exp([omega]) v0_i`, with `omega` the rotation vector
 //! of `R R0^T` (base frame); leg `i` closes where
@@ -33,7 +35,7 @@
 //!
 //! **The measures.** The twist `tau = 2 atan(tan(|omega|/2) / |omega| (omega . d0))` differs
 //! from `s = omega . d0` by third-order terms, and its gradient from `d0` by at most
-//! `0.55 |omega|^2`; `sin alpha = |x|`, `x` the part of `exp([omega]) d0` normal to `d0`,
+//! `0.6 |omega|^2` (for `|omega| <= 0.2`); `sin alpha = |x|`, `x` the part of `exp([omega]) d0` normal to `d0`,
 //! whose model is `x^ = (omega . e2 + (omega . e1)(omega . d0)/2, -omega . e1 + (omega . e2)(omega . d0)/2)`
 //! in a frame `(d0, e1, e2 = d0 x e1)`. Both models are quadratic in `delta`.
 //!
@@ -59,6 +61,18 @@
 
 use super::{MARGIN, PixelState, pixel_max, sample};
 use crate::sweep::method::{Nominal, PixelMax};
+
+/// The largest rotation `|omega|` over the box the model is used for, and the bounds of the
+/// exponential's series it needs there: `sum_{k >= n} W^k / k! <= EXP_n W^n` for `W <= W_MAX`
+/// (so also for the derivatives of the remainders, whose series start one term lower), and
+/// `e^W <= EXP`.
+const W_MAX: f64 = 0.2;
+const EXP1: f64 = 1.11;
+const EXP2: f64 = 0.54;
+const EXP3: f64 = 0.18;
+const EXP4: f64 = 0.045;
+const EXP5: f64 = 0.009;
+const EXP: f64 = 1.23;
 
 /// A quadratic form `delta^T H delta` on the joint offsets, by its entries
 /// `[H00, H11, H22, H01, H02, H12]`.
@@ -153,18 +167,18 @@ impl Residuals {
         let (w1, w2, d1, d2) = (z.w1, z.w2, z.d1, z.d2);
         let (w, d) = (w1 + w2, d1 + d2);
         let (e2, e3) = (eps * eps, eps * eps * eps);
-        let res = 0.5 * w2 * (w + w1) + eps * w2 + 0.172 * w * w * w + 0.52 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
+        let res = 0.5 * w2 * (w + w1) + eps * w2 + EXP3 * w * w * w + EXP2 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
         let cross_slope = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
         let slope = cross_slope
             + w2
             + eps * d2
-            + 0.53 * w * w * d
-            + 0.52 * w * w
-            + 1.06 * eps * w * d
+            + EXP2 * w * w * d
+            + EXP2 * w * w
+            + EXP1 * eps * w * d
             + eps * w
-            + 0.56 * e2 * d
+            + 0.5 * EXP * e2 * d
             + e2 / 2.0
-            + 0.19 * e3 * d
+            + EXP / 6.0 * e3 * d
             + eps * z.closure;
         let sqrt2 = std::f64::consts::SQRT_2;
         Residuals { res: [res; 3], slope: [[slope; 3]; 3], cross: sqrt2 * 0.5 * w2 * (w + w1), cross_slope: [sqrt2 * cross_slope; 3] }
@@ -189,13 +203,13 @@ impl Residuals {
             let bi = b[i].abs();
             let aw = bi * eps + q_sup[i];
             // |uw0 . (E v0 - v0 - omega x v0)| and |w0 . (E v0 - v0)|.
-            let inner = 0.5 * (uh * vh + bi * ww) + 0.172 * www;
-            let wx = aw + 0.5 * wh * vh + 0.172 * www;
+            let inner = 0.5 * (uh * vh + bi * ww) + EXP3 * www;
+            let wx = aw + 0.5 * wh * vh + EXP3 * www;
             res[i] = 0.5 * (pw.two * vh + pw.one * pv.two)
                 + eps * pc.two
                 + ww * aw / 6.0
                 + ww * wh * vh / 24.0
-                + 0.0085 * ww * www
+                + EXP5 * ww * www
                 + eps * inner
                 + 0.5 * e2 * wx
                 + e3 / 6.0 * (bi + w)
@@ -204,20 +218,20 @@ impl Residuals {
                 let ind = if i == j { 1.0 } else { 0.0 };
                 let h = z.slope[j];
                 let daw = bi * ind + dq_sup[i][j];
-                let d_inner = 0.5 * (duh[j] * vh + uh * dvh[j] + 2.0 * bi * w * h) + 0.52 * ww * h;
-                let d_wx = daw + 0.5 * (dwh[j] * vh + wh * dvh[j]) + 0.52 * ww * h;
+                let d_inner = 0.5 * (duh[j] * vh + uh * dvh[j] + 2.0 * bi * w * h) + EXP2 * ww * h;
+                let d_wx = daw + 0.5 * (dwh[j] * vh + wh * dvh[j]) + EXP2 * ww * h;
                 slope[i][j] = 0.5 * (pw.two_slope[j] * vh + pw.two * dvh[j] + pw.one_slope[j] * pv.two + pw.one * pv.two_slope[j])
                     + ind * pc.two
                     + eps * pc.two_slope[j]
                     + (2.0 * w * h * aw + ww * daw) / 6.0
                     + (2.0 * w * h * wh * vh + ww * (dwh[j] * vh + wh * dvh[j])) / 24.0
-                    + 0.043 * ww * ww * h
+                    + EXP4 * ww * ww * h
                     + ind * inner
                     + eps * d_inner
                     + ind * eps * wx
                     + 0.5 * e2 * d_wx
                     + ind * 0.5 * e2 * (bi + w)
-                    + 0.19 * e3 * h
+                    + EXP / 6.0 * e3 * h
                     + eps * z.closure;
             }
         }
@@ -252,7 +266,7 @@ impl Bounds {
             return None;
         }
         let wb = w + rho;
-        if !(wb < z.b_min) || !(wb <= 0.05) {
+        if !(wb < z.b_min) || !(wb <= W_MAX) {
             return None;
         }
         // D(omega - omega^) = -K^-1 Phi, |K^-1 y| <= |C y| / (1 - kappa), where Phi is the
@@ -262,10 +276,10 @@ impl Bounds {
             (z.c[0] * phi(0) + z.c[1] * phi(1) + z.c[2] * phi(2)) / (1.0 - kappa)
         });
         Some(Bounds {
-            tau: rho + 0.17 * wb * wb * wb,
-            tau_slope: std::array::from_fn(|j| rho_slope[j] + 0.55 * wb * wb * (z.slope[j] + rho_slope[j])),
-            x: 1.11 * rho + 0.177 * w * w * w + r.cross,
-            x_slope: std::array::from_fn(|j| 1.11 * rho_slope[j] + 1.2 * rho * z.slope[j] + 0.53 * w * w * z.slope[j] + r.cross_slope[j]),
+            tau: rho + 0.18 * wb * wb * wb,
+            tau_slope: std::array::from_fn(|j| rho_slope[j] + 0.6 * wb * wb * (z.slope[j] + rho_slope[j])),
+            x: 1.11 * rho + EXP3 * w * w * w + r.cross,
+            x_slope: std::array::from_fn(|j| 1.11 * rho_slope[j] + 1.25 * rho * z.slope[j] + EXP2 * w * w * z.slope[j] + r.cross_slope[j]),
         })
     }
 }
