@@ -1334,7 +1334,7 @@ mod tests {
     }
 
     /// A reproducible sampler of `[-1, 1)` (xorshift64 from `seed`).
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    pub(super) fn uniform(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed;
         move || {
             state ^= state << 13;

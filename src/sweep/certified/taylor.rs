@@ -554,6 +554,7 @@ mod tests {
     //! The model and its remainders against the DK itself, at random offsets of the box:
     //! every bound must hold, and stay within a few orders of the error it bounds.
     use super::super::solve;
+    use super::super::tests::uniform;
     use super::*;
     use crate::agile_eye::WorkingMode;
     use crate::sweep::{Raster, nominal_at};
@@ -580,16 +581,6 @@ mod tests {
     fn modelled(model: &Model, d: &V3) -> (f64, [f64; 2]) {
         let lin = |c: usize| model.m[0][c] * d[0] + model.m[1][c] * d[1] + model.m[2][c] * d[2];
         (dot(&model.g, d) + value(&model.h, d), [lin(0) + value(&model.x1, d), lin(1) + value(&model.x2, d)])
-    }
-
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
     }
 
     #[test]
