@@ -57,16 +57,16 @@ impl TiltTorsion {
     /// assert_relative_eq!(tt.rotation(), product, epsilon = 1e-15);
     /// ```
     pub fn rotation(self) -> Rotation3<f64> {
-        Self::rotation_from_sines(self.phi.sin_cos(), self.theta.sin_cos(), (self.sigma - self.phi).sin_cos())
+        let (ss, cs) = (self.sigma - self.phi).sin_cos();
+        let b = Matrix3::new(cs, -ss, 0.0, ss, cs, 0.0, 0.0, 0.0, 1.0);
+        Rotation3::from_matrix_unchecked(Self::tilt_from_sines(self.phi.sin_cos(), self.theta.sin_cos()) * b)
     }
 
-    /// [`TiltTorsion::rotation`] from the sines and cosines of `phi`, `theta` and
-    /// `sigma - phi`, for callers that have them already.
-    pub(crate) fn rotation_from_sines((sp, cp): (f64, f64), (st, ct): (f64, f64), (ss, cs): (f64, f64)) -> Rotation3<f64> {
-        // Rz(phi) Ry(theta) = [[cp ct, -sp, cp st], [sp ct, cp, sp st], [-st, 0, ct]].
-        let a = Matrix3::new(cp * ct, -sp, cp * st, sp * ct, cp, sp * st, -st, 0.0, ct);
-        let b = Matrix3::new(cs, -ss, 0.0, ss, cs, 0.0, 0.0, 0.0, 1.0);
-        Rotation3::from_matrix_unchecked(a * b)
+    /// `Rz(phi) Ry(theta)`, the part of [`TiltTorsion::rotation`] that does not depend on
+    /// sigma, from the sines and cosines of `phi` and `theta`.
+    pub(crate) fn tilt_from_sines((sp, cp): (f64, f64), (st, ct): (f64, f64)) -> Matrix3<f64> {
+        // [[cp ct, -sp, cp st], [sp ct, cp, sp st], [-st, 0, ct]].
+        Matrix3::new(cp * ct, -sp, cp * st, sp * ct, cp, sp * st, -st, 0.0, ct)
     }
 
     /// The body's z axis in the base frame: `(cos phi sin theta, sin phi sin theta, cos theta)`.

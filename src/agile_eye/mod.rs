@@ -121,9 +121,8 @@ pub fn orientation_from_tt(tt: TiltTorsion) -> Rotation3<f64> {
 /// The part of [`orientation_from_tt`] that does not depend on sigma, `Q Rz(phi) Ry(theta)`,
 /// from `phi.sin_cos()` and `theta.sin_cos()`: the sweep computes it once per pixel for all
 /// its slices.
-pub(crate) fn tt_pixel_part((sp, cp): (f64, f64), (st, ct): (f64, f64)) -> Matrix3<f64> {
-    // Rz(phi) Ry(theta) = [[cp ct, -sp, cp st], [sp ct, cp, sp st], [-st, 0, ct]].
-    tt_frame().matrix() * Matrix3::new(cp * ct, -sp, cp * st, sp * ct, cp, sp * st, -st, 0.0, ct)
+pub(crate) fn tt_pixel_part(phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Matrix3<f64> {
+    tt_frame().matrix() * TiltTorsion::tilt_from_sines(phi_sin_cos, theta_sin_cos)
 }
 
 /// [`orientation_from_tt`] from its pixel part, `phi.sin_cos()` and
