@@ -109,7 +109,7 @@ fn at_signs(h: &Quadratic, s: &V3) -> f64 {
 
 /// The model of the kinematics at the nominal, second order in the joint offsets, with the
 /// bounds of its remainder on the box `[-eps, eps]^3`.
-struct Model {
+struct Expansion {
     /// `omega^ . d0 = g . delta + delta^T h delta`.
     g: V3,
     h: Quadratic,
@@ -305,7 +305,7 @@ impl Projection {
     }
 }
 
-impl Model {
+impl Expansion {
     /// The model at the nominal of `n`; `None` where `A` is singular or ill-conditioned, or
     /// the remainder cannot be bounded.
     fn new(n: &Nominal, refined: bool) -> Option<Self> {
@@ -426,7 +426,7 @@ impl Model {
         let x1 = std::array::from_fn(|e| h2[e] + hp1[e]);
         let x2 = std::array::from_fn(|e| -h1[e] + hp2[e]);
         let m = std::array::from_fn(|k| [l2v[k], -l1v[k]]);
-        Some(Model {
+        Some(Expansion {
             g,
             h,
             m,
@@ -443,8 +443,8 @@ impl Model {
 /// model does not settle it.
 pub(super) fn settle(n: &Nominal, state: &PixelState) -> Option<PixelMax> {
     // Norm bounds first; next to singularities, the finer ones leg by leg.
-    let settled = |model: &Model| Some((twist_max(n, state, model)?, tilt_max(n, state, model)?));
-    let (twist, alpha) = Model::new(n, false).and_then(|m| settled(&m)).or_else(|| Model::new(n, true).and_then(|m| settled(&m)))?;
+    let settled = |model: &Expansion| Some((twist_max(n, state, model)?, tilt_max(n, state, model)?));
+    let (twist, alpha) = Expansion::new(n, false).and_then(|m| settled(&m)).or_else(|| Expansion::new(n, true).and_then(|m| settled(&m)))?;
     Some(pixel_max(n, state, (alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
 }
 
@@ -454,7 +454,7 @@ fn vertex(eps: f64, s: &V3) -> [f64; 3] {
 }
 
 /// The largest `beta = |tau|` and its vertex, where the twist is monotone along every axis.
-fn twist_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64; 3])> {
+fn twist_max(n: &Nominal, state: &PixelState, model: &Expansion) -> Option<(f64, [f64; 3])> {
     let eps = n.eps;
     let rows = row_sums(&model.h);
     let monotone = |k: usize| model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope[k]) * (1.0 + MARGIN);
@@ -466,19 +466,21 @@ fn twist_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f6
     // s^(up) = g . up + Q and -s^(down) = g . up - Q: the quadratic part decides which way
     // twists further, where it beats the remainder.
     let quad = eps * eps * at_signs(&model.h, &signs);
-    let both = quad.abs() <= model.b.tau * (1.0 + MARGIN);
-    let plus = if both || quad > 0.0 { Some(sample(n, state, up).ok()?.tau()) } else { None };
-    let minus = if both || quad < 0.0 { Some(-sample(n, state, down).ok()?.tau()) } else { None };
-    Some(match (plus, minus) {
-        (Some(p), Some(m)) if m > p => (m, down),
-        (Some(p), _) => (p, up),
-        (None, Some(m)) => (m, down),
-        (None, None) => unreachable!("one way is always sampled"),
-    })
+    let plus = || Some((sample(n, state, up).ok()?.tau(), up));
+    let minus = || Some((-sample(n, state, down).ok()?.tau(), down));
+    if quad.abs() <= model.b.tau * (1.0 + MARGIN) {
+        let (p, m) = (plus()?, minus()?);
+        Some(if m.0 > p.0 { m } else { p })
+    } else if quad > 0.0 {
+        plus()
+    } else {
+        minus()
+    }
 }
 
+
 /// The largest alpha and its vertex, where the tilt's maximum is proven at one.
-fn tilt_max(n: &Nominal, state: &PixelState, model: &Model) -> Option<(f64, [f64; 3])> {
+fn tilt_max(n: &Nominal, state: &PixelState, model: &Expansion) -> Option<(f64, [f64; 3])> {
     let eps = n.eps;
     let (r1, r2) = (row_sums(&model.x1), row_sums(&model.x2));
     // |n . d(x - m delta)/d delta_j| <= slack[j] for every unit n; |x - m delta| <= spread.
@@ -572,13 +574,13 @@ mod tests {
     }
 
     /// `tau` and `x` (in the model's frame) at offsets `d`, from the DK.
-    fn truth(n: &Nominal, model: &Model, d: &V3) -> (f64, [f64; 2]) {
+    fn truth(n: &Nominal, model: &Expansion, d: &V3) -> (f64, [f64; 2]) {
         let c = solve(n, &PixelState::new(n), *d).expect("a regular pose");
         let d1: V3 = c.s.m.d1.into();
         (c.s.tau(), [dot(&model.frame[0], &d1), dot(&model.frame[1], &d1)])
     }
 
-    fn modelled(model: &Model, d: &V3) -> (f64, [f64; 2]) {
+    fn modelled(model: &Expansion, d: &V3) -> (f64, [f64; 2]) {
         let lin = |c: usize| model.m[0][c] * d[0] + model.m[1][c] * d[1] + model.m[2][c] * d[2];
         (dot(&model.g, d) + value(&model.h, d), [lin(0) + value(&model.x1, d), lin(1) + value(&model.x2, d)])
     }
@@ -595,7 +597,7 @@ mod tests {
                     let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
                     let Some(n) = nominal_at(TiltTorsion::new(phi, theta, sigma.to_radians()), eps, WorkingMode::HOME) else { continue };
                     for refined in [false, true] {
-                    let Some(model) = Model::new(&n, refined) else { continue };
+                    let Some(model) = Expansion::new(&n, refined) else { continue };
                     models += 1;
                     let b = &model.b;
                     for k in 0..12 {
