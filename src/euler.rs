@@ -46,16 +46,12 @@ impl Convention {
     /// ```
     pub fn angles(self, r: &Matrix3<f64>) -> [f64; 3] {
         match self {
-            Convention::Zyx => [
-                r[(1, 0)].atan2(r[(0, 0)]),
-                (-r[(2, 0)]).atan2(r[(2, 1)].hypot(r[(2, 2)])),
-                r[(2, 1)].atan2(r[(2, 2)]),
-            ],
-            Convention::Zyz => [
-                r[(1, 2)].atan2(r[(0, 2)]),
-                r[(0, 2)].hypot(r[(1, 2)]).atan2(r[(2, 2)]),
-                r[(2, 1)].atan2(-r[(2, 0)]),
-            ],
+            Convention::Zyx => {
+                [r[(1, 0)].atan2(r[(0, 0)]), (-r[(2, 0)]).atan2(r[(2, 1)].hypot(r[(2, 2)])), r[(2, 1)].atan2(r[(2, 2)])]
+            }
+            Convention::Zyz => {
+                [r[(1, 2)].atan2(r[(0, 2)]), r[(0, 2)].hypot(r[(1, 2)]).atan2(r[(2, 2)]), r[(2, 1)].atan2(-r[(2, 0)])]
+            }
         }
     }
 }

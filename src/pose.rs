@@ -1,8 +1,7 @@
 //! `rotacc pose`: everything about one platform orientation, as a serialisable report.
 
 use crate::agile_eye::{
-    Jacobian, WorkingMode, direct_kinematics, inverse_kinematics, leg_sines, orientation_from_tt,
-    tt_from_orientation,
+    Jacobian, WorkingMode, direct_kinematics, inverse_kinematics, leg_sines, orientation_from_tt, tt_from_orientation,
 };
 use crate::tilt_torsion::{TiltTorsion, wrap_pi};
 use nalgebra::Rotation3;
@@ -88,14 +87,7 @@ impl PoseReport {
             min_leg_sine: sines[0].min(sines[1]).min(sines[2]),
             inverse_condition: jac.map(|j| j.inverse_condition()),
         };
-        PoseReport {
-            tt_deg,
-            mode: mode.to_string(),
-            rotation: rows(&r),
-            working_modes,
-            assembly_modes,
-            singularity,
-        }
+        PoseReport { tt_deg, mode: mode.to_string(), rotation: rows(&r), working_modes, assembly_modes, singularity }
     }
 
     /// The human-readable report.

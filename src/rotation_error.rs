@@ -98,23 +98,15 @@ pub struct SymmetryAxis {
 impl SymmetryAxis {
     /// The axis along `direction` (any length), with the x axis of its frame taken from
     /// `x_hint` projected normal to the axis.
-    pub fn with_x_hint(
-        direction: Vector3<f64>,
-        x_hint: Vector3<f64>,
-    ) -> Result<Self, KinematicsError> {
+    pub fn with_x_hint(direction: Vector3<f64>, x_hint: Vector3<f64>) -> Result<Self, KinematicsError> {
         if !direction.iter().chain(x_hint.iter()).all(|x| x.is_finite()) {
             return Err(KinematicsError::NonFinite("axis of symmetry"));
         }
-        let axis = Unit::try_new(direction, 1e-12)
-            .ok_or(KinematicsError::ZeroVector("axis of symmetry"))?;
+        let axis = Unit::try_new(direction, 1e-12).ok_or(KinematicsError::ZeroVector("axis of symmetry"))?;
         let x = Unit::try_new(x_hint - axis.into_inner() * x_hint.dot(&axis), 1e-9)
             .ok_or(KinematicsError::ZeroVector("x axis (parallel to the axis of symmetry)"))?;
         let y = axis.cross(&x);
-        let frame = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-            x.into_inner(),
-            y,
-            axis.into_inner(),
-        ]));
+        let frame = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x.into_inner(), y, axis.into_inner()]));
         Ok(SymmetryAxis { axis, frame })
     }
 
@@ -172,11 +164,7 @@ impl SymmetryAxis {
     /// `beta = |atan2(r32/s, -r31/s) + atan2(r23/s, r13/s)|` (`s = sin alpha`), or
     /// `|atan2(r21, r11)|` at `alpha = 0`, with `r = F^T R0^T R1 F` (`F` = [`Self::frame`]),
     /// wrapped to `[0, pi]`. Inaccurate for small errors; kept as the reference.
-    pub fn error_pair_literal(
-        &self,
-        nominal: &Rotation3<f64>,
-        actual: &Rotation3<f64>,
-    ) -> ErrorPair {
+    pub fn error_pair_literal(&self, nominal: &Rotation3<f64>, actual: &Rotation3<f64>) -> ErrorPair {
         let d0 = nominal * self.axis.into_inner();
         let d1 = actual * self.axis.into_inner();
         // Rounding can push the dot product of unit vectors just past 1.

@@ -68,7 +68,9 @@ impl Parameters {
 
     /// A markdown list.
     pub fn markdown(&self) -> String {
-        let mut samples = self.samples.map_or(String::new(), |n| format!(", N = {n} samples per joint ({} solves per pixel)", n * n * n));
+        let mut samples = self
+            .samples
+            .map_or(String::new(), |n| format!(", N = {n} samples per joint ({} solves per pixel)", n * n * n));
         if let (Some(tol), Some(budget)) = (self.tol, self.budget) {
             samples = format!(", relative tolerance {tol:e}, budget {budget} regions per pixel and measure");
         }
@@ -84,7 +86,14 @@ impl Parameters {
     pub fn recording_id(&self) -> String {
         let key = format!(
             "{:?}|{}|{}|{}|{}|{:?}|{}|{:?}",
-            self.sigma_deg, self.theta_max_deg, self.pixels, self.eps_deg, self.method, self.samples, self.mode, (self.tol, self.budget)
+            self.sigma_deg,
+            self.theta_max_deg,
+            self.pixels,
+            self.eps_deg,
+            self.method,
+            self.samples,
+            self.mode,
+            (self.tol, self.budget)
         );
         // FNV-1a, 64 bits: stable across platforms and Rust versions.
         let hash = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
@@ -171,8 +180,11 @@ fn target_dir(target: &Path) -> Result<PathBuf> {
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let staged = Staged::new(path)?;
-    let mut f = std::fs::File::create(staged.temp()).with_context(|| format!("cannot create {}", staged.temp().display()))?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).with_context(|| format!("cannot write {}", staged.temp().display()))?;
+    let mut f =
+        std::fs::File::create(staged.temp()).with_context(|| format!("cannot create {}", staged.temp().display()))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .with_context(|| format!("cannot write {}", staged.temp().display()))?;
     staged.commit()
 }
 
@@ -196,8 +208,10 @@ impl Progress {
         let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
             bar.set_style(
-                ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {percent}% slice {msg} (eta {eta})")
-                    .expect("valid template"),
+                ProgressStyle::with_template(
+                    "{spinner} [{elapsed_precise}] {bar:40} {percent}% slice {msg} (eta {eta})",
+                )
+                .expect("valid template"),
             );
             bar
         });
@@ -240,7 +254,8 @@ fn open_recording(args: &SweepArgs, params: &Parameters) -> Result<Option<Record
         sinks.push(Box::new(FileSink::new(f.temp()).with_context(|| format!("cannot create {}", f.temp().display()))?));
     }
     if args.spawn {
-        let info = rerun::spawn(&rerun::SpawnOptions::default()).context("cannot start a Rerun viewer (is `rerun` on PATH?)")?;
+        let info = rerun::spawn(&rerun::SpawnOptions::default())
+            .context("cannot start a Rerun viewer (is `rerun` on PATH?)")?;
         let uri = format!("rerun+http://127.0.0.1:{}/proxy", info.port).parse().context("viewer address")?;
         sinks.push(Box::new(GrpcSink::new(uri)));
     }
@@ -355,7 +370,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         write_atomic(path, json.as_bytes())?;
     }
     if !args.quiet {
-        let mut out: Box<dyn Write> = if args.stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
+        let mut out: Box<dyn Write> =
+            if args.stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
         let _ = out.write_all(report.as_bytes());
         if !args.no_file {
             let _ = writeln!(out, "wrote {}", args.output.display());
@@ -386,8 +402,10 @@ fn log_all_modes(
         }
         record::log_mode_maps(rec, layout, mode, &slice)?;
     }
-    let poses: Vec<(f64, f64)> = (0..40).map(|k| (0.37 + 0.71 * k as f64, layout.raster.theta_max * (0.05 + 0.023 * k as f64))).collect();
-    let check = pool.install(|| crate::sweep::symmetry::check(&poses, sigma_deg.to_radians(), params.eps, params.mode, method));
+    let poses: Vec<(f64, f64)> =
+        (0..40).map(|k| (0.37 + 0.71 * k as f64, layout.raster.theta_max * (0.05 + 0.023 * k as f64))).collect();
+    let check =
+        pool.install(|| crate::sweep::symmetry::check(&poses, sigma_deg.to_radians(), params.eps, params.mode, method));
     rec.log("modes/notes", &rerun::TextDocument::from_markdown(record::modes_markdown(sigma_deg, across, &check)))?;
     Ok(())
 }

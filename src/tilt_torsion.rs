@@ -103,11 +103,7 @@ impl TiltTorsion {
         if s <= DEGENERATE {
             // theta = 0: R = Rz(sigma). theta = pi with phi = 0: R = Ry(pi) Rz(sigma)
             // = [[-cos sigma, sin sigma, 0], [sin sigma, cos sigma, 0], [0, 0, -1]].
-            let sigma = if r33 > 0.0 {
-                m[(1, 0)].atan2(m[(0, 0)])
-            } else {
-                m[(1, 0)].atan2(-m[(0, 0)])
-            };
+            let sigma = if r33 > 0.0 { m[(1, 0)].atan2(m[(0, 0)]) } else { m[(1, 0)].atan2(-m[(0, 0)]) };
             return Self::new(0.0, theta, wrap_pi(sigma));
         }
         let phi = r23.atan2(r13);

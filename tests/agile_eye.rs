@@ -10,9 +10,8 @@ use rand::Rng;
 use rotacc::KinematicsError;
 use rotacc::agile_eye::singularity::{Branch, SingularityCurve};
 use rotacc::agile_eye::{
-    Jacobian, WorkingMode, closure_residuals, direct_kinematics, direct_kinematics_in_mode,
-    direct_kinematics_newton, inverse_kinematics, leg_sines, orientation_from_tt,
-    tt_from_orientation, working_mode_of,
+    Jacobian, WorkingMode, closure_residuals, direct_kinematics, direct_kinematics_in_mode, direct_kinematics_newton,
+    inverse_kinematics, leg_sines, orientation_from_tt, tt_from_orientation, working_mode_of,
 };
 use rotacc::rotation::try_rotation;
 use rotacc::rotation_error::rotation_angle as angle_between;

@@ -17,7 +17,11 @@ fn params(pixels: usize, eps_deg: f64) -> SweepParams {
 }
 
 fn valid(s: &Slice) -> Vec<(usize, PixelMax)> {
-    s.pixels.iter().enumerate().filter_map(|(i, p)| if let Pixel::Valid(m) = p { Some((i, *m)) } else { None }).collect()
+    s.pixels
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| if let Pixel::Valid(m) = p { Some((i, *m)) } else { None })
+        .collect()
 }
 
 #[test]
@@ -96,7 +100,10 @@ fn dense_sampling_never_beats_the_upper_bound() {
             checked += 1;
         }
     }
-    assert!(checked >= 60 && bisected >= 5 && near >= 20, "only {checked} pixels checked, {bisected} of them bisected, {near} next to hard ones");
+    assert!(
+        checked >= 60 && bisected >= 5 && near >= 20,
+        "only {checked} pixels checked, {bisected} of them bisected, {near} next to hard ones"
+    );
 }
 
 #[test]
@@ -132,8 +139,14 @@ fn most_pixels_are_settled_exactly_without_bisection() {
             model += rotacc::sweep::certified::settled_by_model(&n) as usize;
             settled += rotacc::sweep::certified::settled_on_whole_box(&n) as usize;
         }
-        assert!(model as f64 >= total as f64 * model_share, "sigma {sigma_deg}: only {model} of {total} pixels settled by the model");
-        assert!(settled as f64 >= total as f64 * share, "sigma {sigma_deg}: only {settled} of {total} pixels exact at the root");
+        assert!(
+            model as f64 >= total as f64 * model_share,
+            "sigma {sigma_deg}: only {model} of {total} pixels settled by the model"
+        );
+        assert!(
+            settled as f64 >= total as f64 * share,
+            "sigma {sigma_deg}: only {settled} of {total} pixels exact at the root"
+        );
     }
 }
 
@@ -153,8 +166,18 @@ fn large_errors_are_bounded_honestly_too() {
             for _ in 0..300 {
                 let dq = [0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps));
                 let Ok((a, b)) = n.error_at(&dq) else { continue };
-                assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {:.3} deg above its bound {:.3} deg", a.to_degrees(), ua.to_degrees());
-                assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {:.3} deg above its bound {:.3} deg", b.to_degrees(), ub.to_degrees());
+                assert!(
+                    a <= ua * (1.0 + 1e-12),
+                    "pixel {i}: alpha {:.3} deg above its bound {:.3} deg",
+                    a.to_degrees(),
+                    ua.to_degrees()
+                );
+                assert!(
+                    b <= ub * (1.0 + 1e-12),
+                    "pixel {i}: beta {:.3} deg above its bound {:.3} deg",
+                    b.to_degrees(),
+                    ub.to_degrees()
+                );
             }
             checked += 1;
         }

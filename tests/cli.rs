@@ -25,7 +25,10 @@ fn pose_json_has_the_documented_fields() {
     assert_eq!(modes.len(), 8);
     for m in modes {
         let q = m["joints_deg"].as_array().unwrap();
-        assert!(q.iter().all(|x| { let x = x.as_f64().unwrap(); x > -180.0 && x <= 180.0 }));
+        assert!(q.iter().all(|x| {
+            let x = x.as_f64().unwrap();
+            x > -180.0 && x <= 180.0
+        }));
     }
     let labels: Vec<&str> = modes.iter().map(|m| m["mode"].as_str().unwrap()).collect();
     assert!(labels.contains(&"+++") && labels.contains(&"-+-"));
@@ -52,7 +55,8 @@ fn home_pose_is_q_zero_in_mode_plus() {
 
 #[test]
 fn pose_text_report() {
-    let out = rotacc().args(["pose", "--tt", "10,20,30", "--mode", "+-+"]).assert().success().get_output().stdout.clone();
+    let out =
+        rotacc().args(["pose", "--tt", "10,20,30", "--mode", "+-+"]).assert().success().get_output().stdout.clone();
     let text = String::from_utf8(out).unwrap();
     assert!(text.contains("inverse kinematics") && text.contains("<- this pose") && text.contains("det A"));
 }
@@ -113,7 +117,18 @@ fn sweep_summary_has_the_documented_schema() {
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
     rotacc()
-        .args(["sweep", "--no-file", "--quiet", "--sigma=-30,0,120", "--pixels", "21", "--method", "grid", "--samples", "3"])
+        .args([
+            "sweep",
+            "--no-file",
+            "--quiet",
+            "--sigma=-30,0,120",
+            "--pixels",
+            "21",
+            "--method",
+            "grid",
+            "--samples",
+            "3",
+        ])
         .args(["--summary", sum.to_str().unwrap()])
         .assert()
         .success();
@@ -132,7 +147,10 @@ fn sweep_summary_has_the_documented_schema() {
         for key in ["worst_alpha", "worst_beta"] {
             assert_eq!(s[key]["tt_deg"].as_array().unwrap().len(), 3);
             assert_eq!(s[key]["joint_offsets_deg"].as_array().unwrap().len(), 3);
-            assert_eq!(s[key]["value_deg"], s[if key == "worst_alpha" { "alpha_max_deg" } else { "beta_max_deg" }]["max"]);
+            assert_eq!(
+                s[key]["value_deg"],
+                s[if key == "worst_alpha" { "alpha_max_deg" } else { "beta_max_deg" }]["max"]
+            );
         }
         let px = &s["pixels"];
         let total: u64 = ["valid", "outside", "singular"].iter().map(|k| px[k].as_u64().unwrap()).sum();
@@ -150,7 +168,10 @@ fn sweep_summary_has_the_documented_schema() {
 fn the_default_method_is_certified() {
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
-    rotacc().args(["--no-file", "--quiet", "--sigma", "0", "--pixels", "21", "--summary", sum.to_str().unwrap()]).assert().success();
+    rotacc()
+        .args(["--no-file", "--quiet", "--sigma", "0", "--pixels", "21", "--summary", sum.to_str().unwrap()])
+        .assert()
+        .success();
     let v = summary(&sum);
     assert_eq!(v["parameters"]["method"], "certified");
     assert_eq!(v["parameters"]["tol"], 1e-4);
@@ -188,7 +209,12 @@ fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
         .args(["-q", "--method", "grid", "--samples", "101", "--sigma", "0", "-o", out.to_str().unwrap()])
         .spawn()
         .unwrap();
-    let partial = || std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).any(|e| e.file_name().to_string_lossy().contains(".partial-"));
+    let partial = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().contains(".partial-"))
+    };
     let start = std::time::Instant::now();
     while !partial() {
         assert!(start.elapsed().as_secs() < 20, "no partial file appeared");

@@ -36,8 +36,18 @@ fn euler_errors_depend_on_the_frame_and_the_pair_does_not() {
                 assert!((x - y).abs() <= 1e-12 * x.max(y), "pair differs between frames: {x:e} vs {y:e}");
             }
             // The same maxima as the sweep's corners method (another formula: rounding only).
-            assert!((c.pair[0][0] - m.alpha.value).abs() <= 1e-9 * m.alpha.value, "{:e} vs {:e}", c.pair[0][0], m.alpha.value);
-            assert!((c.pair[0][1] - m.beta.value).abs() <= 1e-9 * m.beta.value, "{:e} vs {:e}", c.pair[0][1], m.beta.value);
+            assert!(
+                (c.pair[0][0] - m.alpha.value).abs() <= 1e-9 * m.alpha.value,
+                "{:e} vs {:e}",
+                c.pair[0][0],
+                m.alpha.value
+            );
+            assert!(
+                (c.pair[0][1] - m.beta.value).abs() <= 1e-9 * m.beta.value,
+                "{:e} vs {:e}",
+                c.pair[0][1],
+                m.beta.value
+            );
         }
     }
     assert!(compared > 3000, "{compared} pixels compared");
@@ -86,16 +96,23 @@ fn which_maps_share_the_three_fold_symmetry() {
     // [zyx robot, zyx tt, zyz robot, zyz tt] largest change under phi -> phi + 120 deg.
     let mut euler_change = [0f64; 4];
     for k in 0..30 {
-        let (phi, theta, sigma) = (0.3 + 0.77 * k as f64, (8.0 + 2.5 * k as f64).to_radians(), (13.0 * k as f64).to_radians());
+        let (phi, theta, sigma) =
+            (0.3 + 0.77 * k as f64, (8.0 + 2.5 * k as f64).to_radians(), (13.0 * k as f64).to_radians());
         let a = compare_pixel(TiltTorsion::new(phi, theta, sigma), eps, WorkingMode::HOME).unwrap();
         let b = compare_pixel(TiltTorsion::new(phi + turn, theta, sigma), eps, WorkingMode::HOME).unwrap();
         // Shared: the pair, the single angle and its tilt share (intrinsic to the robot).
-        for (x, y) in [(a.pair[0][0], b.pair[0][0]), (a.pair[0][1], b.pair[0][1]), (a.rotation_angle, b.rotation_angle), (a.tilt_share, b.tilt_share)] {
+        for (x, y) in [
+            (a.pair[0][0], b.pair[0][0]),
+            (a.pair[0][1], b.pair[0][1]),
+            (a.rotation_angle, b.rotation_angle),
+            (a.tilt_share, b.tilt_share),
+        ] {
             assert!(rel(x, y) < 1e-9, "{x} vs {y}");
         }
         for (slot, (conv, frame)) in [(0, 0), (0, 1), (1, 0), (1, 1)].into_iter().enumerate() {
             for angle in 0..3 {
-                euler_change[slot] = euler_change[slot].max(rel(a.euler[conv][frame][angle], b.euler[conv][frame][angle]));
+                euler_change[slot] =
+                    euler_change[slot].max(rel(a.euler[conv][frame][angle], b.euler[conv][frame][angle]));
             }
         }
     }

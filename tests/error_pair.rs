@@ -8,8 +8,7 @@ use nalgebra::{Rotation3, Vector3};
 use rand::Rng;
 use rotacc::agile_eye::camera_axis;
 use rotacc::rotation_error::{
-    HalfTangents, SymmetryAxis, rotation_angle as angle_between, rotation_angle,
-    rotation_angle_literal,
+    HalfTangents, SymmetryAxis, rotation_angle as angle_between, rotation_angle, rotation_angle_literal,
 };
 use rotacc::tilt_torsion::TiltTorsion;
 use std::f64::consts::PI;

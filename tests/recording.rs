@@ -19,7 +19,14 @@ fn record(path: &Path) {
 
 fn record_with(path: &Path, extra: &[&str]) {
     let method: &[&str] = if extra.contains(&"--method") { &[] } else { &["--method", "grid"] };
-    Command::cargo_bin("rotacc").unwrap().args(ARGS).args(method).args(extra).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
+    Command::cargo_bin("rotacc")
+        .unwrap()
+        .args(ARGS)
+        .args(method)
+        .args(extra)
+        .args(["-q", "-o", path.to_str().unwrap()])
+        .assert()
+        .success();
 }
 
 /// Records into a fresh temporary directory (kept alive by the returned handle) and decodes.
@@ -77,7 +84,8 @@ fn depth_maps(chunks: &[Chunk], entity: &str) -> BTreeMap<i64, Vec<f32>> {
     for c in chunks.iter().filter(|c| c.entity_path().to_string() == entity) {
         let times = c.timelines()[&rerun::TimelineName::from("sigma_deg")].times_raw().to_vec();
         for (t, bufs) in times.iter().zip(c.iter_slices::<&[u8]>(buf)) {
-            let px: Vec<f32> = bufs[0].as_slice().chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+            let px: Vec<f32> =
+                bufs[0].as_slice().chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
             out.insert(*t, px);
         }
     }
@@ -91,12 +99,18 @@ fn sig6(x: f64) -> String {
 
 /// A stable, redacted dump: no ids, no byte offsets.
 fn dump(chunks: &[Chunk]) -> String {
-    let mut entities: BTreeMap<String, (std::collections::BTreeSet<String>, std::collections::BTreeSet<String>, usize, bool)> =
-        BTreeMap::new();
+    let mut entities: BTreeMap<
+        String,
+        (std::collections::BTreeSet<String>, std::collections::BTreeSet<String>, usize, bool),
+    > = BTreeMap::new();
     for c in chunks {
         let e = entities.entry(c.entity_path().to_string()).or_default();
         for d in c.components().component_descriptors() {
-            e.0.insert(format!("{} {}", d.archetype.map_or("-".to_owned(), |a| a.short_name().to_owned()), d.component));
+            e.0.insert(format!(
+                "{} {}",
+                d.archetype.map_or("-".to_owned(), |a| a.short_name().to_owned()),
+                d.component
+            ));
         }
         for t in c.timelines().keys() {
             e.1.insert(t.to_string());
@@ -118,7 +132,11 @@ fn dump(chunks: &[Chunk]) -> String {
             let mean = finite.iter().sum::<f64>() / finite.len() as f64;
             s += &format!(
                 "{map} sigma={t}: {} px, {} finite, min {} max {} mean {}\n",
-                px.len(), finite.len(), sig6(min), sig6(max), sig6(mean)
+                px.len(),
+                finite.len(),
+                sig6(min),
+                sig6(max),
+                sig6(mean)
             );
         }
     }
@@ -200,7 +218,11 @@ fn certified_recording_has_gap_maps_within_tolerance() {
     let uncertified: f64 = chunks
         .iter()
         .filter(|c| c.entity_path().to_string() == "/stats/uncertified_pixels")
-        .flat_map(|c| c.iter_component::<rerun::components::Scalar>(rerun::Scalars::descriptor_scalars().component).flat_map(|v| v.to_vec()).collect::<Vec<_>>())
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Scalar>(rerun::Scalars::descriptor_scalars().component)
+                .flat_map(|v| v.to_vec())
+                .collect::<Vec<_>>()
+        })
         .map(|s| s.0.0)
         .sum();
     for map in ["/maps/alpha_gap", "/maps/beta_gap"] {
@@ -219,7 +241,12 @@ fn compare_recording_has_the_documented_entities() {
     let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
     let euler: Vec<&String> = entities.iter().filter(|e| e.starts_with("/compare/") && e.contains("euler")).collect();
     assert_eq!(euler.len(), 2 * 3 * 3, "{euler:?}");
-    for e in ["/compare/rotation_angle_max_deg", "/compare/tilt_share", "/compare/notes", "/compare/pair/difference/alpha_deg"] {
+    for e in [
+        "/compare/rotation_angle_max_deg",
+        "/compare/tilt_share",
+        "/compare/notes",
+        "/compare/pair/difference/alpha_deg",
+    ] {
         assert!(entities.contains(e), "{e} missing");
     }
     // The pair seen in the T&T frame equals the main map; the difference map is zero to rounding.

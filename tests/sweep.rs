@@ -1,9 +1,7 @@
 //! The sweep engine: pixels against an independent slow path, corners vs grid, the raster
 //! mapping, and thread-count invariance.
 
-use rotacc::agile_eye::{
-    WorkingMode, camera_axis, direct_kinematics_newton, inverse_kinematics, orientation_from_tt,
-};
+use rotacc::agile_eye::{WorkingMode, camera_axis, direct_kinematics_newton, inverse_kinematics, orientation_from_tt};
 use rotacc::sweep::{BoxLocation, Corners, Grid, Maximizer, Pixel, Raster, SweepParams, sweep_slice};
 use rotacc::tilt_torsion::TiltTorsion;
 

@@ -37,7 +37,8 @@ fn every_working_mode_gives_the_same_120_deg_periodic_map_mirrored_in_240_minus_
 
 #[test]
 fn the_symmetry_permutes_the_modes_cyclically() {
-    let fixed: Vec<String> = WorkingMode::all().into_iter().filter(|m| m.rotated() == *m).map(|m| m.to_string()).collect();
+    let fixed: Vec<String> =
+        WorkingMode::all().into_iter().filter(|m| m.rotated() == *m).map(|m| m.to_string()).collect();
     assert_eq!(fixed, ["+++", "---"]);
     for m in WorkingMode::all() {
         assert_eq!(m.rotated().rotated().rotated(), m);

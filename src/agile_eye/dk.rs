@@ -13,10 +13,7 @@
 //! mode of a nominal pose in working mode `m` is the one whose signs
 //! `sign(w_i . (u_i x v_i))` equal `m`.
 
-use super::{
-    Joints, WorkingMode, intermediate_axes, platform_axes, rotation_from_platform_axes,
-    working_mode_of,
-};
+use super::{Joints, WorkingMode, intermediate_axes, platform_axes, rotation_from_platform_axes, working_mode_of};
 use crate::error::KinematicsError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -87,10 +84,7 @@ pub fn mode_products(w: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3]) -> [f64; 3] {
 /// to a leg singularity). `None` if the input is degenerate or no solution lies in that mode
 /// (the input left the mode's sign-product class: a singularity was crossed). No allocation.
 #[inline(always)]
-pub fn solve_platform_axes(
-    w: &[Vector3<f64>; 3],
-    signs: &[f64; 3],
-) -> Option<([Vector3<f64>; 3], f64)> {
+pub fn solve_platform_axes(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([Vector3<f64>; 3], f64)> {
     let c = nontrivial_root(w);
     let nc = c.norm();
     if !(nc > DK_DEGENERATE) {
@@ -159,10 +153,7 @@ pub fn direct_kinematics(q: &Joints) -> Result<[AssemblyMode; 4], KinematicsErro
 /// # Errors
 /// [`KinematicsError::Singular`] at a singularity, or when no solution lies in `mode`
 /// (its sign product is not that of the four solutions of `q`).
-pub fn direct_kinematics_in_mode(
-    q: &Joints,
-    mode: WorkingMode,
-) -> Result<Rotation3<f64>, KinematicsError> {
+pub fn direct_kinematics_in_mode(q: &Joints, mode: WorkingMode) -> Result<Rotation3<f64>, KinematicsError> {
     check_finite(q)?;
     let w = intermediate_axes(q);
     match solve_platform_axes(&w, &mode.signs()) {
@@ -183,10 +174,7 @@ pub fn direct_kinematics_in_mode(
 /// # Errors
 /// [`KinematicsError::Singular`] if `A` becomes singular, [`KinematicsError::NoConvergence`]
 /// after 50 iterations.
-pub fn direct_kinematics_newton(
-    q: &Joints,
-    start: &Rotation3<f64>,
-) -> Result<Rotation3<f64>, KinematicsError> {
+pub fn direct_kinematics_newton(q: &Joints, start: &Rotation3<f64>) -> Result<Rotation3<f64>, KinematicsError> {
     check_finite(q)?;
     let w = intermediate_axes(q);
     let mut r = *start;
@@ -197,15 +185,14 @@ pub fn direct_kinematics_newton(
             return Ok(r);
         }
         let a = Matrix3::from_rows(&[0, 1, 2].map(|i| w[i].cross(&v[i]).transpose()));
-        let omega = a.lu().solve(&f).ok_or_else(|| {
-            KinematicsError::Singular("Newton-Raphson met a singular A matrix".to_owned())
-        })?;
+        let omega = a
+            .lu()
+            .solve(&f)
+            .ok_or_else(|| KinematicsError::Singular("Newton-Raphson met a singular A matrix".to_owned()))?;
         r = Rotation3::from_scaled_axis(omega) * r;
         r.renormalize();
     }
-    Err(KinematicsError::NoConvergence(
-        "Newton-Raphson direct kinematics did not converge in 50 iterations".to_owned(),
-    ))
+    Err(KinematicsError::NoConvergence("Newton-Raphson direct kinematics did not converge in 50 iterations".to_owned()))
 }
 
 fn check_finite(q: &Joints) -> Result<(), KinematicsError> {

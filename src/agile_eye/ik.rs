@@ -30,7 +30,10 @@ pub fn inverse_kinematics(r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joint
 /// # Errors
 /// [`KinematicsError::Singular`] where some `|u_i x v_i| < LEG_SINGULAR_SINE`.
 #[inline]
-pub fn intermediate_axes_closing(v: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Result<[Vector3<f64>; 3], KinematicsError> {
+pub fn intermediate_axes_closing(
+    v: &[Vector3<f64>; 3],
+    signs: &[f64; 3],
+) -> Result<[Vector3<f64>; 3], KinematicsError> {
     let mut w = [Vector3::zeros(); 3];
     for i in 0..3 {
         let n = base_axis(i).cross(&v[i]);

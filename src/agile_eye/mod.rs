@@ -129,7 +129,11 @@ pub(crate) fn tt_pixel_part(phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) 
 /// `(sigma - sigma0).sin_cos()`: `R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - sigma0 - phi)`,
 /// the last turn's sines from the angle difference, so that a pixel of a slice costs no
 /// trigonometric call.
-pub(crate) fn orientation_from_parts(part: &Matrix3<f64>, (sp, cp): (f64, f64), (ss, cs): (f64, f64)) -> Rotation3<f64> {
+pub(crate) fn orientation_from_parts(
+    part: &Matrix3<f64>,
+    (sp, cp): (f64, f64),
+    (ss, cs): (f64, f64),
+) -> Rotation3<f64> {
     let (s, c) = (ss * cp - cs * sp, cs * cp + ss * sp);
     let (c0, c1) = (part.column(0), part.column(1));
     let turned = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, part.column(2).into_owned()]);

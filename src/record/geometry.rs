@@ -3,7 +3,7 @@
 //! No Rerun types here, so that it can be tested alone.
 
 use crate::agile_eye::singularity::SingularityCurve;
-use crate::agile_eye::{base_axis, intermediate_axes, platform_axes, Joints};
+use crate::agile_eye::{Joints, base_axis, intermediate_axes, platform_axes};
 use crate::sweep::Raster;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;

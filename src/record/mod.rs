@@ -34,8 +34,7 @@ use crate::sweep::{Pixel, Raster, Slice, SliceStats};
 use geometry::RobotDrawing;
 use rerun::RecordingStream;
 use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel,
-    TimeSeriesView, Vertical,
+    Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 
 /// The application id of every recording.
@@ -193,17 +192,34 @@ fn log_series_styles(rec: &RecordingStream, certified: bool) -> rerun::Recording
     Ok(())
 }
 
-fn log_robot(rec: &RecordingStream, base: &str, drawing: &RobotDrawing, color: [u8; 3], static_: bool) -> rerun::RecordingStreamResult<()> {
+fn log_robot(
+    rec: &RecordingStream,
+    base: &str,
+    drawing: &RobotDrawing,
+    color: [u8; 3],
+    static_: bool,
+) -> rerun::RecordingStreamResult<()> {
     let log = |path: String, a: &dyn rerun::AsComponents| {
         if static_ { rec.log_static(path, a) } else { rec.log(path, a) }
     };
     let thin = rerun::Radius::new_ui_points(2.0);
-    log(format!("{base}/proximal"), &rerun::LineStrips3D::new(drawing.proximal.clone()).with_colors([colors::BASE]).with_radii([thin]))?;
-    log(format!("{base}/distal"), &rerun::LineStrips3D::new(drawing.distal.clone()).with_colors([color]).with_radii([thin]))?;
-    log(format!("{base}/platform"), &rerun::LineStrips3D::new([drawing.platform.clone()]).with_colors([color]).with_radii([thin]))?;
+    log(
+        format!("{base}/proximal"),
+        &rerun::LineStrips3D::new(drawing.proximal.clone()).with_colors([colors::BASE]).with_radii([thin]),
+    )?;
+    log(
+        format!("{base}/distal"),
+        &rerun::LineStrips3D::new(drawing.distal.clone()).with_colors([color]).with_radii([thin]),
+    )?;
+    log(
+        format!("{base}/platform"),
+        &rerun::LineStrips3D::new([drawing.platform.clone()]).with_colors([color]).with_radii([thin]),
+    )?;
     log(
         format!("{base}/camera"),
-        &rerun::Arrows3D::from_vectors([drawing.camera]).with_colors([color]).with_radii([rerun::Radius::new_ui_points(3.0)]),
+        &rerun::Arrows3D::from_vectors([drawing.camera])
+            .with_colors([color])
+            .with_radii([rerun::Radius::new_ui_points(3.0)]),
     )?;
     Ok(())
 }
@@ -226,7 +242,13 @@ fn log_home_robot(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
 }
 
 /// Everything of one slice, at time `sigma_deg`.
-pub fn log_slice(rec: &RecordingStream, layout: &Layout, slice: &Slice, stats: &SliceStats, mode: WorkingMode) -> rerun::RecordingStreamResult<()> {
+pub fn log_slice(
+    rec: &RecordingStream,
+    layout: &Layout,
+    slice: &Slice,
+    stats: &SliceStats,
+    mode: WorkingMode,
+) -> rerun::RecordingStreamResult<()> {
     let sigma_deg = slice.sigma_deg.round() as i64;
     rec.set_time_sequence(TIMELINE, sigma_deg);
     log_maps(rec, layout, slice)?;
@@ -271,7 +293,10 @@ fn log_maps(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::Rec
             Pixel::Valid(_) => [0, 0, 0, 0],
         })
         .collect();
-    rec.log("maps/mask", &rerun::Image::from_rgba32(mask, [p as u32, p as u32]).with_opacity(0.99).with_draw_order(-5.0))?;
+    rec.log(
+        "maps/mask",
+        &rerun::Image::from_rgba32(mask, [p as u32, p as u32]).with_opacity(0.99).with_draw_order(-5.0),
+    )?;
     let fmt = rerun::ImageFormat::segmentation([p as u32, p as u32], rerun::ChannelDatatype::U8);
     rec.log("maps/argmax/alpha", &rerun::SegmentationImage::new(class(true), fmt).with_opacity(1.0))?;
     rec.log("maps/argmax/beta", &rerun::SegmentationImage::new(class(false), fmt).with_opacity(1.0))?;
@@ -310,7 +335,12 @@ fn log_slice_singularities(rec: &RecordingStream, layout: &Layout, slice: &Slice
     Ok(())
 }
 
-fn log_worst_pose(rec: &RecordingStream, slice: &Slice, stats: &SliceStats, mode: WorkingMode) -> rerun::RecordingStreamResult<()> {
+fn log_worst_pose(
+    rec: &RecordingStream,
+    slice: &Slice,
+    stats: &SliceStats,
+    mode: WorkingMode,
+) -> rerun::RecordingStreamResult<()> {
     let Some(worst) = stats.worst_alpha else { return Ok(()) };
     let tt = slice.tt_at(worst.pixel).expect("worst pixel is inside the disc");
     let r0 = orientation_from_tt(tt);
@@ -344,7 +374,13 @@ pub fn slice_markdown(s: &SliceStats) -> String {
     let worst = |w: &Option<crate::sweep::stats::Worst>| match w {
         Some(w) => format!(
             "{:.4}° at (φ, θ) = ({:.1}°, {:.1}°), joint offsets ({:+.4}°, {:+.4}°, {:+.4}°), {}",
-            w.value_deg, w.tt_deg[0], w.tt_deg[1], w.joint_offsets_deg[0], w.joint_offsets_deg[1], w.joint_offsets_deg[2], w.location
+            w.value_deg,
+            w.tt_deg[0],
+            w.tt_deg[1],
+            w.joint_offsets_deg[0],
+            w.joint_offsets_deg[1],
+            w.joint_offsets_deg[2],
+            w.location
         ),
         None => "no valid pixel".to_owned(),
     };
@@ -358,12 +394,25 @@ pub fn slice_markdown(s: &SliceStats) -> String {
          Where the maximum lies in the joint-error box (pixels): α: {} corner, {} edge, {} face, {} inside; \
          β: {} corner, {} edge, {} face, {} inside.\n",
         s.sigma_deg,
-        s.alpha_max_deg.max, s.alpha_max_deg.mean, s.alpha_max_deg.median,
-        s.beta_max_deg.max, s.beta_max_deg.mean, s.beta_max_deg.median,
-        worst(&s.worst_alpha), worst(&s.worst_beta),
-        s.pixels.valid, s.pixels.singular, s.pixels.outside,
-        a.alpha.corner, a.alpha.edge, a.alpha.face, a.alpha.inside,
-        a.beta.corner, a.beta.edge, a.beta.face, a.beta.inside,
+        s.alpha_max_deg.max,
+        s.alpha_max_deg.mean,
+        s.alpha_max_deg.median,
+        s.beta_max_deg.max,
+        s.beta_max_deg.mean,
+        s.beta_max_deg.median,
+        worst(&s.worst_alpha),
+        worst(&s.worst_beta),
+        s.pixels.valid,
+        s.pixels.singular,
+        s.pixels.outside,
+        a.alpha.corner,
+        a.alpha.edge,
+        a.alpha.face,
+        a.alpha.inside,
+        a.beta.corner,
+        a.beta.edge,
+        a.beta.face,
+        a.beta.inside,
     )
 }
 
@@ -397,7 +446,8 @@ fn modes_tab() -> rerun::blueprint::ContainerLike {
     let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
     for (m, greek) in [("alpha_max_deg", "α"), ("beta_max_deg", "β")] {
         for mode in WorkingMode::all() {
-            views.push(overlay_view(&format!("{greek} max, mode {mode}"), &mode_path(mode, m).to_string(), true).into());
+            views
+                .push(overlay_view(&format!("{greek} max, mode {mode}"), &mode_path(mode, m).to_string(), true).into());
         }
     }
     views.push(TextDocumentView::new("What the working modes show").with_origin("/modes/notes").into());
@@ -411,9 +461,14 @@ fn compare_tabs() -> Vec<rerun::blueprint::ContainerLike> {
     for conv in Convention::ALL {
         let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
         for a in 1..=3 {
-            for (frame, label) in [("robot_base", "robot base frame"), ("tt_base", "T&T base frame"), ("difference", "|difference|")] {
+            for (frame, label) in
+                [("robot_base", "robot base frame"), ("tt_base", "T&T base frame"), ("difference", "|difference|")]
+            {
                 let path = format!("/compare/euler_{}/{frame}/angle{a}_deg", conv.name());
-                views.push(overlay_view(&format!("{} angle {a} error, {label}", conv.name().to_uppercase()), &path, true).into());
+                views.push(
+                    overlay_view(&format!("{} angle {a} error, {label}", conv.name().to_uppercase()), &path, true)
+                        .into(),
+                );
             }
         }
         tabs.push(
@@ -426,13 +481,21 @@ fn compare_tabs() -> Vec<rerun::blueprint::ContainerLike> {
     let mut views: Vec<rerun::blueprint::ContainerLike> = Vec::new();
     for (m, greek) in [("alpha", "α"), ("beta", "β")] {
         views.push(map_view(&format!("{greek} max, robot base frame"), &format!("{m}_max_deg")).into());
-        views.push(overlay_view(&format!("{greek} max, T&T base frame"), &format!("/compare/pair/tt_base/{m}_max_deg"), true).into());
-        views.push(overlay_view(&format!("{greek} |difference| (zero)"), &format!("/compare/pair/difference/{m}_deg"), true).into());
+        views.push(
+            overlay_view(&format!("{greek} max, T&T base frame"), &format!("/compare/pair/tt_base/{m}_max_deg"), true)
+                .into(),
+        );
+        views.push(
+            overlay_view(&format!("{greek} |difference| (zero)"), &format!("/compare/pair/difference/{m}_deg"), true)
+                .into(),
+        );
     }
     views.push(overlay_view("single rotation angle max (deg)", "/compare/rotation_angle_max_deg", true).into());
     views.push(overlay_view("tilt share α²/(α²+β²) (0 to 1)", "/compare/tilt_share", false).into());
     views.push(TextDocumentView::new("What the comparison shows").with_origin("/compare/notes").into());
-    tabs.push(rerun::blueprint::Grid::new(views).with_grid_columns(3).with_name("Error pair vs frames, single angle").into());
+    tabs.push(
+        rerun::blueprint::Grid::new(views).with_grid_columns(3).with_name("Error pair vs frames, single angle").into(),
+    );
     tabs
 }
 
@@ -464,7 +527,9 @@ pub fn blueprint(with_gaps: bool, with_compare: bool, with_modes: bool) -> Bluep
     ]);
     let right = Vertical::new([
         robot.into(),
-        Spatial3DView::new("Singularities in T&T space (θcosφ, θsinφ, σ) deg").with_origin("/singularities/tt_space").into(),
+        Spatial3DView::new("Singularities in T&T space (θcosφ, θsinφ, σ) deg")
+            .with_origin("/singularities/tt_space")
+            .into(),
         Tabs::new([
             TimeSeriesView::new("Errors over σ (deg)")
                 .with_origin("/stats")
@@ -495,9 +560,7 @@ pub fn blueprint(with_gaps: bool, with_compare: bool, with_modes: bool) -> Bluep
     } else {
         main.into()
     };
-    Blueprint::new(root)
-        .with_auto_views(false)
-        .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+    Blueprint::new(root).with_auto_views(false).with_time_panel(TimePanel::new().with_timeline(TIMELINE))
 }
 
 /// The markdown note on what the recording shows.
@@ -544,18 +607,30 @@ pub fn log_compare(rec: &RecordingStream, layout: &Layout, cmp: &CompareSlice) -
         for a in 0..3 {
             for (fi, frame) in crate::sweep::compare::FRAMES.iter().enumerate() {
                 let map = cmp.map(|m| deg(m.euler[ci][fi][a]));
-                rec.log(format!("compare/euler_{}/{frame}/angle{}_deg", conv.name(), a + 1), &depth_image(&map, p, layout.color_max_deg))?;
+                rec.log(
+                    format!("compare/euler_{}/{frame}/angle{}_deg", conv.name(), a + 1),
+                    &depth_image(&map, p, layout.color_max_deg),
+                )?;
             }
             let diff = cmp.map(|m| deg((m.euler[ci][0][a] - m.euler[ci][1][a]).abs()));
-            rec.log(format!("compare/euler_{}/difference/angle{}_deg", conv.name(), a + 1), &depth_image(&diff, p, layout.color_max_deg))?;
+            rec.log(
+                format!("compare/euler_{}/difference/angle{}_deg", conv.name(), a + 1),
+                &depth_image(&diff, p, layout.color_max_deg),
+            )?;
         }
     }
     for (k, m) in ["alpha", "beta"].iter().enumerate() {
-        rec.log(format!("compare/pair/tt_base/{m}_max_deg"), &depth_image(&cmp.map(|c| deg(c.pair[1][k])), p, layout.color_max_deg))?;
+        rec.log(
+            format!("compare/pair/tt_base/{m}_max_deg"),
+            &depth_image(&cmp.map(|c| deg(c.pair[1][k])), p, layout.color_max_deg),
+        )?;
         let diff = cmp.map(|c| deg((c.pair[0][k] - c.pair[1][k]).abs()));
         rec.log(format!("compare/pair/difference/{m}_deg"), &depth_image(&diff, p, layout.color_max_deg))?;
     }
-    rec.log("compare/rotation_angle_max_deg", &depth_image(&cmp.map(|c| deg(c.rotation_angle)), p, layout.color_max_deg))?;
+    rec.log(
+        "compare/rotation_angle_max_deg",
+        &depth_image(&cmp.map(|c| deg(c.rotation_angle)), p, layout.color_max_deg),
+    )?;
     rec.log("compare/tilt_share", &depth_image(&cmp.map(|c| c.tilt_share), p, 1.0))?;
     rec.log("compare/notes", &rerun::TextDocument::from_markdown(compare_markdown(cmp)))?;
     Ok(())
@@ -590,7 +665,9 @@ pub fn compare_markdown(cmp: &CompareSlice) -> String {
             );
         }
     }
-    let pair_change = max_of(&|m| (0..2).map(|k| (m.pair[0][k] - m.pair[1][k]).abs() / m.pair[0][k].max(m.pair[1][k])).fold(0.0, f64::max));
+    let pair_change = max_of(&|m| {
+        (0..2).map(|k| (m.pair[0][k] - m.pair[1][k]).abs() / m.pair[0][k].max(m.pair[1][k])).fold(0.0, f64::max)
+    });
     let mean_share = valid.iter().map(|m| m.tilt_share).sum::<f64>() / valid.len().max(1) as f64;
     format!(
         "## Euler angles against the error pair, σ = {}°\n\n\
@@ -610,7 +687,12 @@ pub fn compare_markdown(cmp: &CompareSlice) -> String {
 }
 
 /// One working mode's maps of a slice, at the current time.
-pub fn log_mode_maps(rec: &RecordingStream, layout: &Layout, mode: WorkingMode, slice: &Slice) -> rerun::RecordingStreamResult<()> {
+pub fn log_mode_maps(
+    rec: &RecordingStream,
+    layout: &Layout,
+    mode: WorkingMode,
+    slice: &Slice,
+) -> rerun::RecordingStreamResult<()> {
     let p = layout.raster.pixels;
     rec.log(mode_path(mode, "alpha_max_deg"), &depth_image(&slice.alpha_max_deg(), p, layout.color_max_deg))?;
     rec.log(mode_path(mode, "beta_max_deg"), &depth_image(&slice.beta_max_deg(), p, layout.color_max_deg))

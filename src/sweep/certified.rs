@@ -55,7 +55,9 @@
 //! The inequalities are evaluated in floating point, each with a relative margin of 1e-9:
 //! many orders of magnitude above the rounding of the few dozen operations behind them.
 
-use super::method::{BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, PoseMeasures, angle_of_tan2_half};
+use super::method::{
+    BoxLocation, Extremum, LeftAssemblyMode, Maximizer, Nominal, PixelMax, PoseMeasures, angle_of_tan2_half,
+};
 use crate::agile_eye::base_axis;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::BinaryHeap;
@@ -444,7 +446,31 @@ fn enclose(n: &Nominal, state: &PixelState, region: &Region) -> Result<Enclosure
     let grad_tau = std::array::from_fn(|j| 2.0 * (w_c * tj[j] - t_c * wj[j]) / q);
     let wj_sup: [f64; 3] = std::array::from_fn(|j| wj[j].abs() + om_sup[j] * rho_s + s_sup * rho_om);
     let tj_sup: [f64; 3] = std::array::from_fn(|j| tj[j].abs() + om_sup[j] * rho_u + u_sup * rho_om);
-    let base = Base { inv, a0, r, rot, rho_inv, rho_om, om_sup, rho_y, s_c, u_c, rho_s, rho_u, s_sup, u_sup, w_c, t_c, rho_w, rho_t, n_min, w_sup, t_sup, wj_sup, tj_sup };
+    let base = Base {
+        inv,
+        a0,
+        r,
+        rot,
+        rho_inv,
+        rho_om,
+        om_sup,
+        rho_y,
+        s_c,
+        u_c,
+        rho_s,
+        rho_u,
+        s_sup,
+        u_sup,
+        w_c,
+        t_c,
+        rho_w,
+        rho_t,
+        n_min,
+        w_sup,
+        t_sup,
+        wj_sup,
+        tj_sup,
+    };
     let mut hd = [[0.0; 3]; 3];
     let mut ht = [[0.0; 3]; 3];
     // Norm bounds only: |d_k omega_j| <= a (|omega_k| + (1 + sqrt3 |omega_k|) |omega_j|)
@@ -520,11 +546,33 @@ fn with_enclosure<T>(
 /// `W_j = omega_j . S`, `W_jk = (d_k omega_j) . S + omega_k . C omega_j - (omega_j . omega_k)(W - 1)`
 /// with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
 fn refine(n: &Nominal, e: &mut Enclosure) {
-    let Base { inv, a0, r, rot, rho_inv, rho_om, om_sup, rho_y, s_c, u_c, rho_s, rho_u, s_sup, u_sup, w_c, t_c, rho_w, rho_t, t_sup, .. } = e.base;
+    let Base {
+        inv,
+        a0,
+        r,
+        rot,
+        rho_inv,
+        rho_om,
+        om_sup,
+        rho_y,
+        s_c,
+        u_c,
+        rho_s,
+        rho_u,
+        s_sup,
+        u_sup,
+        w_c,
+        t_c,
+        rho_w,
+        rho_t,
+        t_sup,
+        ..
+    } = e.base;
     let (cc, omega) = (&e.center, e.omega);
     let (mut hd, mut ht) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
     // Dot products of w_i, v_i, p_i = v_i x (u_i x w_i), v0_i and g_i with omega_k.
-    let (mut wo, mut vo, mut po, mut v0o, mut go) = ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let (mut wo, mut vo, mut po, mut v0o, mut go) =
+        ([[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
     for i in 0..3 {
         let p = cc.v[i].cross(&base_axis(i).cross(&cc.w[i]));
         for k in 0..3 {
@@ -746,7 +794,13 @@ const TRUNCATED_BOX: [[([[u8; 3]; 12], usize); 8]; 3] = {
                         if free >> j & 1 == 1 {
                             let mut k = 0;
                             while k < 3 {
-                                points[count][k] = if k == j { inner } else if free >> k & 1 == 1 { outer } else { 0 };
+                                points[count][k] = if k == j {
+                                    inner
+                                } else if free >> k & 1 == 1 {
+                                    outer
+                                } else {
+                                    0
+                                };
                                 k += 1;
                             }
                             count += 1;
@@ -766,7 +820,13 @@ const TRUNCATED_BOX: [[([[u8; 3]; 12], usize); 8]; 3] = {
 
 /// `sin alpha` on a region; where its bound is at most `prune` (the region cannot hold a
 /// maximum the search still needs) only that bound is returned.
-fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, prune: f64) -> Result<Step, LeftAssemblyMode> {
+fn alpha_step(
+    n: &Nominal,
+    state: &PixelState,
+    e: &Enclosure,
+    region: &Region,
+    prune: f64,
+) -> Result<Step, LeftAssemblyMode> {
     let d0 = n.d0;
     let project = |x: Vector3<f64>| x - d0 * d0.dot(&x);
     let xc = project(e.center.s.m.d1);
@@ -776,7 +836,14 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
     let model = Model { c: region.c, rem, kind: ModelKind::Norm { x: xc, m: mm } };
     let (best, best_s) = model.vertex_max(region);
     if best + rem <= prune {
-        return Ok(Step { upper: best + rem, lower: f64::NEG_INFINITY, at: region.c, exact: false, reduced: *region, model: None });
+        return Ok(Step {
+            upper: best + rem,
+            lower: f64::NEG_INFINITY,
+            at: region.c,
+            exact: false,
+            reduced: *region,
+            model: None,
+        });
     }
     let at = region.vertex(best_s);
     let vc = sample(n, state, at)?;
@@ -826,7 +893,9 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
             }
         }
         let (points, count) = &TRUNCATED_BOX[both as usize + half as usize][free_bits];
-        points[..*count].iter().all(|t| (center + a[0][t[0] as usize] + a[1][t[1] as usize] + a[2][t[2] as usize]).norm_squared() < room2)
+        points[..*count]
+            .iter()
+            .all(|t| (center + a[0][t[0] as usize] + a[1][t[1] as usize] + a[2][t[2] as usize]).norm_squared() < room2)
     };
     let opposite = best_s.map(|x| -x);
     // Around the nominal (x_c = 0 to rounding) the opposite vertex ties: one candidate cannot do.
@@ -884,11 +953,19 @@ fn alpha_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, p
 }
 
 /// `sign * tau` on a region (its maximum for `sign = 1`, minus its minimum for `-1`).
-fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, sign: f64, prune: f64) -> Result<Step, LeftAssemblyMode> {
+fn twist_step(
+    n: &Nominal,
+    state: &PixelState,
+    e: &Enclosure,
+    region: &Region,
+    sign: f64,
+    prune: f64,
+) -> Result<Step, LeftAssemblyMode> {
     let cc = &e.center;
     let grad = e.grad_tau.map(|g| sign * g);
     let r = region.r;
-    let model = Model { c: region.c, rem: remainder(&e.ht, &r), kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } };
+    let model =
+        Model { c: region.c, rem: remainder(&e.ht, &r), kind: ModelKind::Linear { t: sign * cc.s.tau(), g: grad } };
     let (best, toward) = model.vertex_max(region);
     let upper = best + model.rem;
     if upper <= prune {
@@ -905,7 +982,14 @@ fn twist_step(n: &Nominal, state: &PixelState, e: &Enclosure, region: &Region, s
     let at = reduced.vertex(toward);
     let value = sign * sample(n, state, at)?.tau();
     let exact = reduced.r == [0.0; 3];
-    Ok(Step { upper: if exact { value } else { upper }, lower: value, at, exact, reduced, model: (!exact).then_some(model) })
+    Ok(Step {
+        upper: if exact { value } else { upper },
+        lower: value,
+        at,
+        exact,
+        reduced,
+        model: (!exact).then_some(model),
+    })
 }
 
 /// The free axes of `region` along which the twist is monotone: where `d tau / d delta_j`
@@ -1055,7 +1139,9 @@ fn search(
         // would come before any) is next to a singularity: the rest would be spent in vain,
         // so it stops there; so does one that could enclose neither the box nor any of its
         // eight halves.
-        let stalled = (analysed == (budget / 16).max(1) && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor)))) || (analysed == 9 && enclosed == 0);
+        let stalled = (analysed == (budget / 16).max(1)
+            && !(to_rad(top_upper) <= STALL * to_rad(best.lower.max(floor))))
+            || (analysed == 9 && enclosed == 0);
         if done(top_upper, best.lower) || analysed >= budget || stalled {
             open.restore(top_upper, top_index);
             break;
@@ -1064,7 +1150,11 @@ fn search(
         // A region whose bound is within tol of what is attained needs no more than its bound.
         // (Slightly inside, so that rounding through to_rad cannot undo `done` for it.)
         let attained = best.lower.max(floor);
-        let prune = if attained.is_finite() && attained > 0.0 { threshold(attained).1 * (1.0 - MARGIN) } else { f64::NEG_INFINITY };
+        let prune = if attained.is_finite() && attained > 0.0 {
+            threshold(attained).1 * (1.0 - MARGIN)
+        } else {
+            f64::NEG_INFINITY
+        };
         let analyse = |e: &Enclosure| step(e, &top_region, prune);
         let result = match (analysed, root) {
             (1, Some(e)) => analyse(e),
@@ -1078,7 +1168,10 @@ fn search(
                 s if {
                     let attained = best.lower.max(s.lower).max(floor);
                     s.upper.min(top_upper) - attained > REFINE_WITHIN * attained.abs()
-                } => Ok(s),
+                } =>
+                {
+                    Ok(s)
+                }
                 _ => {
                     refine(n, e);
                     *refined = true;
@@ -1246,19 +1339,35 @@ fn settle(n: &Nominal, state: &PixelState, e: &Enclosure) -> Option<PixelMax> {
 }
 
 /// The pixel's result from each measure's `(value, offsets, upper)`, radians.
-fn pixel_max(n: &Nominal, state: &PixelState, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64), certified: bool) -> PixelMax {
+fn pixel_max(
+    n: &Nominal,
+    state: &PixelState,
+    alpha: (f64, [f64; 3], f64),
+    beta: (f64, [f64; 3], f64),
+    certified: bool,
+) -> PixelMax {
     let extremum = |(value, offsets, upper): (f64, [f64; 3], f64)| Extremum {
         value,
         offsets,
         location: BoxLocation::from_ends(offsets.iter().filter(|d| d.abs() == n.eps).count()),
         upper: Some(upper),
     };
-    PixelMax { alpha: extremum(alpha), beta: extremum(beta), evaluations: state.solves.get(), certified: Some(certified) }
+    PixelMax {
+        alpha: extremum(alpha),
+        beta: extremum(beta),
+        evaluations: state.solves.get(),
+        certified: Some(certified),
+    }
 }
 
 impl Certified {
     /// The branch and bound of each measure, from the whole box's enclosure `root`.
-    fn search_pixel(&self, n: &Nominal, state: &PixelState, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
+    fn search_pixel(
+        &self,
+        n: &Nominal,
+        state: &PixelState,
+        root: Option<&Enclosure>,
+    ) -> Result<PixelMax, LeftAssemblyMode> {
         // Where the root cannot be enclosed, the budget is spent on one measure only: once
         // that fails the pixel is uncertified, and the others take their corners' values.
         let budget_after = |s: &Search| if s.converged { self.budget } else { 1 };
@@ -1270,19 +1379,43 @@ impl Certified {
         // the ascent runs to its finest step): `|x|'' <= |x''| + |x'|^2 / |x|` for `x = P d1`.
         let diagonal = |h: &[[f64; 3]; 3]| h[0][0].max(h[1][1]).max(h[2][2]);
         let alpha_curvature = |sin_alpha: f64| {
-            root.map_or(f64::INFINITY, |e| diagonal(&e.hd) + e.base.om_sup.iter().fold(0.0, |m: f64, o| m.max(o * o)) / sin_alpha)
+            root.map_or(f64::INFINITY, |e| {
+                diagonal(&e.hd) + e.base.om_sup.iter().fold(0.0, |m: f64, o| m.max(o * o)) / sin_alpha
+            })
         };
         let twist_curvature = root.map_or(f64::INFINITY, |e| diagonal(&e.ht));
         let polish = |s: Search, value: &dyn Fn(&Sample) -> f64, curvature: f64| {
             if s.converged && s.upper > s.lower { ascend(n, state, s, value, curvature) } else { s }
         };
         let sin_alpha = |c: &Sample| c.sin_alpha;
-        let a = search(n, state, root, budget, tol, f64::NEG_INFINITY, |e, r, p| alpha_step(n, state, e, r, p), sin_alpha, asin, |x: f64| x.min(FRAC_PI_2).sin())?;
+        let a = search(
+            n,
+            state,
+            root,
+            budget,
+            tol,
+            f64::NEG_INFINITY,
+            |e, r, p| alpha_step(n, state, e, r, p),
+            sin_alpha,
+            asin,
+            |x: f64| x.min(FRAC_PI_2).sin(),
+        )?;
         let a = polish(a, &sin_alpha, alpha_curvature(a.lower));
         let budget = budget_after(&a);
         let (up, down) = (|c: &Sample| c.tau(), |c: &Sample| -c.tau());
         let twist = |sign: f64, floor: f64, budget: usize, value: &dyn Fn(&Sample) -> f64| {
-            search(n, state, root, budget, tol, floor, |e, r, p| twist_step(n, state, e, r, sign, p), value, |x| x, |x| x)
+            search(
+                n,
+                state,
+                root,
+                budget,
+                tol,
+                floor,
+                |e, r, p| twist_step(n, state, e, r, sign, p),
+                value,
+                |x| x,
+                |x| x,
+            )
         };
         let plus = polish(twist(1.0, f64::NEG_INFINITY, budget, &up)?, &up, twist_curvature);
         let minus = twist(-1.0, plus.lower, budget.min(budget_after(&plus)), &down)?;
@@ -1293,7 +1426,13 @@ impl Certified {
         let beta_converged = beta_upper <= beta.lower * (1.0 + tol);
         let alpha_lower = sample(n, state, a.at)?.alpha();
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { asin(a.upper).max(alpha_lower) };
-        Ok(pixel_max(n, state, (alpha_lower, a.at, alpha_upper), (beta.lower, beta.at, beta_upper), a.converged && beta_converged))
+        Ok(pixel_max(
+            n,
+            state,
+            (alpha_lower, a.at, alpha_upper),
+            (beta.lower, beta.at, beta_upper),
+            a.converged && beta_converged,
+        ))
     }
 }
 
@@ -1319,13 +1458,19 @@ mod tests {
     }
 
     /// Central second differences of `P d1` and `tau` at `d`, step `h`.
-    fn second_differences(n: &Nominal, state: &PixelState, d: [f64; 3], h: f64) -> ([[Vector3<f64>; 3]; 3], [[f64; 3]; 3]) {
+    fn second_differences(
+        n: &Nominal,
+        state: &PixelState,
+        d: [f64; 3],
+        h: f64,
+    ) -> ([[Vector3<f64>; 3]; 3], [[f64; 3]; 3]) {
         let mut hd = [[Vector3::zeros(); 3]; 3];
         let mut ht = [[0.0; 3]; 3];
         for j in 0..3 {
             for k in 0..3 {
                 let corner = |sj: f64, sk: f64| at(n, state, shifted(shifted(d, j, sj * h), k, sk * h));
-                let ((a, ta), (b, tb), (c, tc), (e, te)) = (corner(1.0, 1.0), corner(1.0, -1.0), corner(-1.0, 1.0), corner(-1.0, -1.0));
+                let ((a, ta), (b, tb), (c, tc), (e, te)) =
+                    (corner(1.0, 1.0), corner(1.0, -1.0), corner(-1.0, 1.0), corner(-1.0, -1.0));
                 hd[j][k] = (a - b - c + e) / (4.0 * h * h);
                 ht[j][k] = (ta - tb - tc + te) / (4.0 * h * h);
             }
@@ -1350,7 +1495,10 @@ mod tests {
         let eps = 0.01f64.to_radians();
         [0.0, 120.0f64]
             .iter()
-            .flat_map(|s| (0..raster.len()).filter_map(move |i| raster.phi_theta_at(i).map(|(p, t)| TiltTorsion::new(p, t, s.to_radians()))))
+            .flat_map(|s| {
+                (0..raster.len())
+                    .filter_map(move |i| raster.phi_theta_at(i).map(|(p, t)| TiltTorsion::new(p, t, s.to_radians())))
+            })
             .filter_map(|tt| nominal_at(tt, eps, WorkingMode::HOME))
             .collect()
     }
@@ -1366,7 +1514,13 @@ mod tests {
         for (sigma, eps_deg) in [(0.0, 0.01), (120.0, 0.01f64), (60.0, 0.1), (120.0, 0.1)] {
             for i in 0..raster.len() {
                 let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
-                let Some(n) = nominal_at(TiltTorsion::new(phi, theta, f64::to_radians(sigma)), eps_deg.to_radians(), WorkingMode::HOME) else { continue };
+                let Some(n) = nominal_at(
+                    TiltTorsion::new(phi, theta, f64::to_radians(sigma)),
+                    eps_deg.to_radians(),
+                    WorkingMode::HOME,
+                ) else {
+                    continue;
+                };
                 let Some(model) = taylor::settle(&n, &PixelState::new(&n)) else { continue };
                 let state = PixelState::new(&n);
                 let other = match settle_whole_box(&n, &state) {
@@ -1384,10 +1538,16 @@ mod tests {
                     let upper = o.upper.unwrap();
                     if upper == o.value {
                         // The same value; where two vertices tie exactly, perhaps at the other.
-                        assert!(t.value == o.value || (t.value - o.value).abs() <= 1e-15 * o.value, "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        assert!(
+                            t.value == o.value || (t.value - o.value).abs() <= 1e-15 * o.value,
+                            "pixel {i} at sigma {sigma}: {t:?} against {o:?}"
+                        );
                         exact += 1;
                     } else {
-                        assert!(o.value <= t.value * (1.0 + 1e-12) && t.value <= upper * (1.0 + 1e-12), "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        assert!(
+                            o.value <= t.value * (1.0 + 1e-12) && t.value <= upper * (1.0 + 1e-12),
+                            "pixel {i} at sigma {sigma}: {t:?} against {o:?}"
+                        );
                         bracketed += 1;
                     }
                 }
@@ -1422,7 +1582,11 @@ mod tests {
                     assert!((0..3).all(|i| b[i] * b0[i] > 0.0), "B changed sign");
                     let inv = a_of(&c).try_inverse().expect("regular");
                     let change = (inv - e.base.inv).singular_values().max();
-                    assert!(change <= e.base.rho_inv * (1.0 + 1e-9), "|A^-1 - A(c)^-1| = {change:e} above {:e}", e.base.rho_inv);
+                    assert!(
+                        change <= e.base.rho_inv * (1.0 + 1e-9),
+                        "|A^-1 - A(c)^-1| = {change:e} above {:e}",
+                        e.base.rho_inv
+                    );
                     worst = worst.max(change / e.base.rho_inv);
                     checked += 1;
                 }
@@ -1444,7 +1608,10 @@ mod tests {
             let state = PixelState::new(&n);
             let eps = n.eps;
             // The whole box and one of its octants.
-            for region in [Region { c: [0.0; 3], r: [eps; 3] }, Region { c: [eps / 2.0, -eps / 2.0, eps / 2.0], r: [eps / 2.0; 3] }] {
+            for region in [
+                Region { c: [0.0; 3], r: [eps; 3] },
+                Region { c: [eps / 2.0, -eps / 2.0, eps / 2.0], r: [eps / 2.0; 3] },
+            ] {
                 for fine in [false, true] {
                     let Ok(mut e) = enclose(&n, &state, &region) else { continue };
                     if fine {
@@ -1457,9 +1624,15 @@ mod tests {
                         for j in 0..3 {
                             for k in 0..3 {
                                 let (fd, bound) = (hd[j][k].norm(), e.hd[j][k]);
-                                assert!(fd <= bound * (1.0 + 1e-4) + 1e-6, "fine {fine}: |P d1_{j}{k}| = {fd:e} above {bound:e}");
+                                assert!(
+                                    fd <= bound * (1.0 + 1e-4) + 1e-6,
+                                    "fine {fine}: |P d1_{j}{k}| = {fd:e} above {bound:e}"
+                                );
                                 let (fd, bound) = (ht[j][k].abs(), e.ht[j][k]);
-                                assert!(fd <= bound * (1.0 + 1e-4) + 1e-6, "fine {fine}: |tau_{j}{k}| = {fd:e} above {bound:e}");
+                                assert!(
+                                    fd <= bound * (1.0 + 1e-4) + 1e-6,
+                                    "fine {fine}: |tau_{j}{k}| = {fd:e} above {bound:e}"
+                                );
                             }
                         }
                         checked += 1;
@@ -1515,9 +1688,12 @@ mod tests {
                     // |c + M u|, convex; even for mode 2.
                     let m: [[f64; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| random()));
                     let c: [f64; 3] = if mode == 2 { [0.0; 3] } else { std::array::from_fn(|_| random()) };
-                    let f = |p: [f64; 3]| (0..3).map(|i| (c[i] + (0..3).map(|j| m[i][j] * p[j]).sum::<f64>()).powi(2)).sum::<f64>();
+                    let f = |p: [f64; 3]| {
+                        (0..3).map(|i| (c[i] + (0..3).map(|j| m[i][j] * p[j]).sum::<f64>()).powi(2)).sum::<f64>()
+                    };
                     // Fixed axes contribute nothing: their coordinate is 0.
-                    let at = |t: &[u8; 3]| std::array::from_fn(|j| if free >> j & 1 == 1 { u[t[j] as usize] } else { 0.0 });
+                    let at =
+                        |t: &[u8; 3]| std::array::from_fn(|j| if free >> j & 1 == 1 { u[t[j] as usize] } else { 0.0 });
                     let top = points[..*count].iter().map(|t| f(at(t))).fold(0.0, f64::max);
                     let mut checked = 0;
                     while checked < 200 {
@@ -1545,7 +1721,9 @@ mod tests {
         for k in -2000..=2000 {
             let d = k as f64 * 0.0078125 / 2000.0 * (1.0 + 1e-3 * (k as f64).sin());
             let ((s, c), (ls, lc)) = (small_sin_cos(d), d.sin_cos());
-            worst = worst.max((s - ls).abs() / (f64::EPSILON * ls.abs().max(f64::MIN_POSITIVE))).max((c - lc).abs() / f64::EPSILON);
+            worst = worst
+                .max((s - ls).abs() / (f64::EPSILON * ls.abs().max(f64::MIN_POSITIVE)))
+                .max((c - lc).abs() / f64::EPSILON);
         }
         assert!(worst <= 1.0, "{worst} ulp");
         assert_eq!(small_sin_cos(0.5), 0.5f64.sin_cos());
@@ -1559,9 +1737,14 @@ mod tests {
             let Ok(e) = enclose(n, &state, &full) else { continue };
             let h = 1e-3 * n.eps;
             for j in 0..3 {
-                let ((dp, tp), (dm, tm)) = (at(n, &state, shifted([0.0; 3], j, h)), at(n, &state, shifted([0.0; 3], j, -h)));
+                let ((dp, tp), (dm, tm)) =
+                    (at(n, &state, shifted([0.0; 3], j, h)), at(n, &state, shifted([0.0; 3], j, -h)));
                 let grad = (tp - tm) / (2.0 * h);
-                assert!((grad - e.grad_tau[j]).abs() <= 1e-6 * (1.0 + grad.abs()), "d tau / d delta_{j}: {grad:e} vs {:e}", e.grad_tau[j]);
+                assert!(
+                    (grad - e.grad_tau[j]).abs() <= 1e-6 * (1.0 + grad.abs()),
+                    "d tau / d delta_{j}: {grad:e} vs {:e}",
+                    e.grad_tau[j]
+                );
                 // d (P d1) / d delta_j = P (omega_j x d0) at the nominal.
                 let fd = (dp - dm) / (2.0 * h);
                 let model = e.omega[j].cross(&n.d0);

@@ -40,7 +40,12 @@ pub struct CompareMax {
 /// difference `r1 - r0` is small and exact to its own precision, so `E - I` keeps full
 /// relative accuracy in either frame (a product of the two rounded matrices would not, for
 /// errors of 1e-4 rad).
-fn pair_seen_in(g: &Matrix3<f64>, r0: &Rotation3<f64>, r1: &Rotation3<f64>, axis: &nalgebra::Vector3<f64>) -> ErrorPair {
+fn pair_seen_in(
+    g: &Matrix3<f64>,
+    r0: &Rotation3<f64>,
+    r1: &Rotation3<f64>,
+    axis: &nalgebra::Vector3<f64>,
+) -> ErrorPair {
     let r0g = g * r0.matrix();
     let dg = g * (r1.matrix() - r0.matrix());
     let e = r0g.transpose() * dg; // E - I
@@ -76,7 +81,8 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
     let seen = |g: &Matrix3<f64>, r: &Rotation3<f64>| g * r.matrix();
     let e0: [[[f64; 3]; 2]; 2] = Convention::ALL.map(|c| frames.map(|g| c.angles(&seen(&g, &r0))));
     let axis = camera_axis().axis().into_inner();
-    let mut out = CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
+    let mut out =
+        CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
     for k in 0..8 {
         let d = [0, 1, 2].map(|i| if k >> i & 1 == 1 { eps } else { -eps });
         let w = n.axes(&d);
@@ -116,7 +122,9 @@ pub fn compare_slice(params: &SweepParams, sigma_deg: f64, sweep_pixels: &[Pixel
         .into_par_iter()
         .with_min_len(8)
         .map(|index| match (raster.phi_theta_at(index), &sweep_pixels[index]) {
-            (Some((phi, theta)), Pixel::Valid(_)) => compare_pixel(TiltTorsion::new(phi, theta, sigma), params.eps, params.mode),
+            (Some((phi, theta)), Pixel::Valid(_)) => {
+                compare_pixel(TiltTorsion::new(phi, theta, sigma), params.eps, params.mode)
+            }
             _ => None,
         })
         .collect();

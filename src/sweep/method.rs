@@ -43,8 +43,7 @@ impl BoxLocation {
     }
 
     /// All four, in order.
-    pub const ALL: [BoxLocation; 4] =
-        [BoxLocation::Corner, BoxLocation::Edge, BoxLocation::Face, BoxLocation::Inside];
+    pub const ALL: [BoxLocation; 4] = [BoxLocation::Corner, BoxLocation::Edge, BoxLocation::Face, BoxLocation::Inside];
 }
 
 /// A nominal pose prepared for fast evaluation of the error pair of perturbed poses.

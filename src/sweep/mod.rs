@@ -9,8 +9,8 @@ pub mod certified;
 pub mod compare;
 pub mod method;
 pub mod raster;
-pub mod symmetry;
 pub mod stats;
+pub mod symmetry;
 
 pub use certified::Certified;
 pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, PixelMax};
@@ -118,7 +118,8 @@ impl Slice {
     }
 }
 
-static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> = std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
+static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> =
+    std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
 
 /// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
 /// `None` where the pose itself is singular (its IK is undefined).
@@ -194,15 +195,13 @@ pub fn sweep_slice(
         .map(|index| {
             let pixel = match &angles[index] {
                 None => Pixel::Outside,
-                Some(pixel) => {
-                    match pixel.nominal(shifted_sigma, params.eps, params.mode) {
-                        None => Pixel::Singular,
-                        Some(nominal) => match method.maximize(&nominal) {
-                            Ok(m) => Pixel::Valid(m),
-                            Err(_) => Pixel::Singular,
-                        },
-                    }
-                }
+                Some(pixel) => match pixel.nominal(shifted_sigma, params.eps, params.mode) {
+                    None => Pixel::Singular,
+                    Some(nominal) => match method.maximize(&nominal) {
+                        Ok(m) => Pixel::Valid(m),
+                        Err(_) => Pixel::Singular,
+                    },
+                },
             };
             // Report in batches of a row to keep the counter off the hot path.
             if (index + 1) % raster.pixels == 0 {

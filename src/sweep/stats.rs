@@ -160,7 +160,8 @@ impl SliceStats {
             pixels: counts,
             argmax,
             evaluations,
-            gap: uncertified.map(|_| ByMeasure { alpha: Distribution::of(&mut gaps_a), beta: Distribution::of(&mut gaps_b) }),
+            gap: uncertified
+                .map(|_| ByMeasure { alpha: Distribution::of(&mut gaps_a), beta: Distribution::of(&mut gaps_b) }),
             uncertified,
         }
     }

@@ -167,7 +167,13 @@ impl Residuals {
         let (w1, w2, d1, d2) = (z.w1, z.w2, z.d1, z.d2);
         let (w, d) = (w1 + w2, d1 + d2);
         let (e2, e3) = (eps * eps, eps * eps * eps);
-        let res = 0.5 * w2 * (w + w1) + eps * w2 + EXP3 * w * w * w + EXP2 * eps * w * w + e2 * w / 2.0 + e3 / 6.0 + z.closure;
+        let res = 0.5 * w2 * (w + w1)
+            + eps * w2
+            + EXP3 * w * w * w
+            + EXP2 * eps * w * w
+            + e2 * w / 2.0
+            + e3 / 6.0
+            + z.closure;
         let cross_slope = 0.5 * (d2 * (w + w1) + w2 * (d + d1));
         let slope = cross_slope
             + w2
@@ -181,7 +187,12 @@ impl Residuals {
             + EXP / 6.0 * e3 * d
             + eps * z.closure;
         let sqrt2 = std::f64::consts::SQRT_2;
-        Residuals { res: [res; 3], slope: [[slope; 3]; 3], cross: sqrt2 * 0.5 * w2 * (w + w1), cross_slope: [sqrt2 * cross_slope; 3] }
+        Residuals {
+            res: [res; 3],
+            slope: [[slope; 3]; 3],
+            cross: sqrt2 * 0.5 * w2 * (w + w1),
+            cross_slope: [sqrt2 * cross_slope; 3],
+        }
     }
 }
 
@@ -192,7 +203,15 @@ impl Residuals {
     /// `w0 . [omega]^3 v0 = -|omega|^2 (a . omega)`. Next to singularities, where `omega^`
     /// lies along the direction `A` nearly annuls, these are orders of magnitude below the
     /// norm bounds.
-    fn refined(eps: f64, z: &Sizes, b: &V3, legs: &[[Projection; 4]; 3], q_sup: &V3, dq_sup: &[V3; 3], frame: [Projection; 3]) -> Self {
+    fn refined(
+        eps: f64,
+        z: &Sizes,
+        b: &V3,
+        legs: &[[Projection; 4]; 3],
+        q_sup: &V3,
+        dq_sup: &[V3; 3],
+        frame: [Projection; 3],
+    ) -> Self {
         let w = z.w1 + z.w2;
         let (e2, e3, ww, www) = (eps * eps, eps * eps * eps, w * w, w * w * w);
         let mut res = [0.0; 3];
@@ -220,7 +239,8 @@ impl Residuals {
                 let daw = bi * ind + dq_sup[i][j];
                 let d_inner = 0.5 * (duh[j] * vh + uh * dvh[j] + 2.0 * bi * w * h) + EXP2 * ww * h;
                 let d_wx = daw + 0.5 * (dwh[j] * vh + wh * dvh[j]) + EXP2 * ww * h;
-                slope[i][j] = 0.5 * (pw.two_slope[j] * vh + pw.two * dvh[j] + pw.one_slope[j] * pv.two + pw.one * pv.two_slope[j])
+                slope[i][j] = 0.5
+                    * (pw.two_slope[j] * vh + pw.two * dvh[j] + pw.one_slope[j] * pv.two + pw.one * pv.two_slope[j])
                     + ind * pc.two
                     + eps * pc.two_slope[j]
                     + (2.0 * w * h * aw + ww * daw) / 6.0
@@ -242,7 +262,9 @@ impl Residuals {
         let cross_of = |pe: &Projection| -> (f64, V3) {
             (
                 0.5 * (pe.two * dh + pe.one * pd.two),
-                std::array::from_fn(|j| 0.5 * (pe.two_slope[j] * dh + pe.two * ddh[j] + pe.one_slope[j] * pd.two + pe.one * pd.two_slope[j])),
+                std::array::from_fn(|j| {
+                    0.5 * (pe.two_slope[j] * dh + pe.two * ddh[j] + pe.one_slope[j] * pd.two + pe.one * pd.two_slope[j])
+                }),
             )
         };
         let ((c1, s1), (c2, s2)) = (cross_of(pe1), cross_of(pe2));
@@ -279,7 +301,9 @@ impl Bounds {
             tau: rho + 0.18 * wb * wb * wb,
             tau_slope: std::array::from_fn(|j| rho_slope[j] + 0.6 * wb * wb * (z.slope[j] + rho_slope[j])),
             x: 1.11 * rho + EXP3 * w * w * w + r.cross,
-            x_slope: std::array::from_fn(|j| 1.11 * rho_slope[j] + 1.25 * rho * z.slope[j] + EXP2 * w * w * z.slope[j] + r.cross_slope[j]),
+            x_slope: std::array::from_fn(|j| {
+                1.11 * rho_slope[j] + 1.25 * rho * z.slope[j] + EXP2 * w * w * z.slope[j] + r.cross_slope[j]
+            }),
         })
     }
 }
@@ -296,7 +320,12 @@ impl Projection {
     /// The projection on `k y`, for `|k|` given.
     fn scaled(&self, k: f64) -> Self {
         let times = |v: &V3| v.map(|x| k * x);
-        Projection { one: k * self.one, one_slope: times(&self.one_slope), two: k * self.two, two_slope: times(&self.two_slope) }
+        Projection {
+            one: k * self.one,
+            one_slope: times(&self.one_slope),
+            two: k * self.two,
+            two_slope: times(&self.two_slope),
+        }
     }
 
     /// `|y . omega^|` and its slopes.
@@ -414,7 +443,10 @@ impl Expansion {
         // With y = C^T f, J^T f = -b y.
         let parts = |f: &V3| -> (V3, Quadratic) {
             let y = [dot(&cols[0], f), dot(&cols[1], f), dot(&cols[2], f)];
-            ([0, 1, 2].map(|k| -b[k] * y[k]), std::array::from_fn(|e| -(y[0] * forms[0][e] + y[1] * forms[1][e] + y[2] * forms[2][e])))
+            (
+                [0, 1, 2].map(|k| -b[k] * y[k]),
+                std::array::from_fn(|e| -(y[0] * forms[0][e] + y[1] * forms[1][e] + y[2] * forms[2][e])),
+            )
         };
         let ((g, h), (l1v, h1), (l2v, h2)) = (parts(&d0), parts(&e1), parts(&e2));
         // x^ = (p2 + p1 s / 2, -p1 + p2 s / 2), p_k = omega^ . e_k, s = omega^ . d0.
@@ -444,7 +476,9 @@ impl Expansion {
 pub(super) fn settle(n: &Nominal, state: &PixelState) -> Option<PixelMax> {
     // Norm bounds first; next to singularities, the finer ones leg by leg.
     let settled = |model: &Expansion| Some((twist_max(n, state, model)?, tilt_max(n, state, model)?));
-    let (twist, alpha) = Expansion::new(n, false).and_then(|m| settled(&m)).or_else(|| Expansion::new(n, true).and_then(|m| settled(&m)))?;
+    let (twist, alpha) = Expansion::new(n, false)
+        .and_then(|m| settled(&m))
+        .or_else(|| Expansion::new(n, true).and_then(|m| settled(&m)))?;
     Some(pixel_max(n, state, (alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
 }
 
@@ -477,7 +511,6 @@ fn twist_max(n: &Nominal, state: &PixelState, model: &Expansion) -> Option<(f64,
         minus()
     }
 }
-
 
 /// The largest alpha and its vertex, where the tilt's maximum is proven at one.
 fn tilt_max(n: &Nominal, state: &PixelState, model: &Expansion) -> Option<(f64, [f64; 3])> {
@@ -550,7 +583,6 @@ fn tilt_max(n: &Nominal, state: &PixelState, model: &Expansion) -> Option<(f64, 
     Some((top.alpha(), top.offsets))
 }
 
-
 #[cfg(test)]
 mod tests {
     //! The model and its remainders against the DK itself, at random offsets of the box:
@@ -564,7 +596,10 @@ mod tests {
 
     /// `delta^T h delta`.
     fn value(h: &Quadratic, d: &V3) -> f64 {
-        h[0] * d[0] * d[0] + h[1] * d[1] * d[1] + h[2] * d[2] * d[2] + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
+        h[0] * d[0] * d[0]
+            + h[1] * d[1] * d[1]
+            + h[2] * d[2] * d[2]
+            + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
     }
 
     /// `d (delta^T h delta) / d delta_j`.
@@ -595,44 +630,57 @@ mod tests {
             for sigma in [0.0, 60.0, 120.0f64] {
                 for i in 0..raster.len() {
                     let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
-                    let Some(n) = nominal_at(TiltTorsion::new(phi, theta, sigma.to_radians()), eps, WorkingMode::HOME) else { continue };
+                    let Some(n) = nominal_at(TiltTorsion::new(phi, theta, sigma.to_radians()), eps, WorkingMode::HOME)
+                    else {
+                        continue;
+                    };
                     for refined in [false, true] {
-                    let Some(model) = Expansion::new(&n, refined) else { continue };
-                    models += 1;
-                    let b = &model.b;
-                    for k in 0..12 {
-                        // Vertices, edges and the inside.
-                        let d: V3 = std::array::from_fn(|j| if k < 4 && j != k % 3 { eps.copysign(rnd()) } else { eps * rnd() });
-                        let (tau, x) = truth(&n, &model, &d);
-                        let (s, xm) = modelled(&model, &d);
-                        let x_err = (x[0] - xm[0]).hypot(x[1] - xm[1]);
-                        assert!((tau - s).abs() <= b.tau, "tau {tau:e} model {s:e} bound {:e}", b.tau);
-                        worst_refined = worst_refined.max(if refined { (tau - s).abs() / b.tau } else { 0.0 });
-                        assert!(x_err <= b.x, "x error {x_err:e} bound {:e}", b.x);
-                        worst[0] = worst[0].max((tau - s).abs() / b.tau);
-                        worst[1] = worst[1].max(x_err / b.x);
-                        // Central differences, a step small enough that their own error
-                        // (third derivatives times h^2, and rounding over h) stays far below the bounds.
-                        let h = eps * 1e-3;
-                        for j in 0..3 {
-                            let mut up = d;
-                            let mut down = d;
-                            up[j] = (d[j] + h).min(eps);
-                            down[j] = (d[j] - h).max(-eps);
-                            let width = up[j] - down[j];
-                            let ((tu, xu), (td, xd)) = (truth(&n, &model, &up), truth(&n, &model, &down));
-                            let mid: V3 = std::array::from_fn(|k| (up[k] + down[k]) / 2.0);
-                            let t_slope = model.g[j] + slope(&model.h, &mid, j);
-                            let x_slope = [model.m[j][0] + slope(&model.x1, &mid, j), model.m[j][1] + slope(&model.x2, &mid, j)];
-                            let fd = 1e-8 * (t_slope.abs() + x_slope[0].abs() + x_slope[1].abs());
-                            let t_err = ((tu - td) / width - t_slope).abs();
-                            let x_err = ((xu[0] - xd[0]) / width - x_slope[0]).hypot((xu[1] - xd[1]) / width - x_slope[1]);
-                            assert!(t_err <= b.tau_slope[j] + fd, "tau slope error {t_err:e} bound {:e}", b.tau_slope[j]);
-                            assert!(x_err <= b.x_slope[j] + fd, "x slope error {x_err:e} bound {:e}", b.x_slope[j]);
-                            worst[2] = worst[2].max(t_err / b.tau_slope[j]);
-                            worst[3] = worst[3].max(x_err / b.x_slope[j]);
+                        let Some(model) = Expansion::new(&n, refined) else { continue };
+                        models += 1;
+                        let b = &model.b;
+                        for k in 0..12 {
+                            // Vertices, edges and the inside.
+                            let d: V3 = std::array::from_fn(|j| {
+                                if k < 4 && j != k % 3 { eps.copysign(rnd()) } else { eps * rnd() }
+                            });
+                            let (tau, x) = truth(&n, &model, &d);
+                            let (s, xm) = modelled(&model, &d);
+                            let x_err = (x[0] - xm[0]).hypot(x[1] - xm[1]);
+                            assert!((tau - s).abs() <= b.tau, "tau {tau:e} model {s:e} bound {:e}", b.tau);
+                            worst_refined = worst_refined.max(if refined { (tau - s).abs() / b.tau } else { 0.0 });
+                            assert!(x_err <= b.x, "x error {x_err:e} bound {:e}", b.x);
+                            worst[0] = worst[0].max((tau - s).abs() / b.tau);
+                            worst[1] = worst[1].max(x_err / b.x);
+                            // Central differences, a step small enough that their own error
+                            // (third derivatives times h^2, and rounding over h) stays far below the bounds.
+                            let h = eps * 1e-3;
+                            for j in 0..3 {
+                                let mut up = d;
+                                let mut down = d;
+                                up[j] = (d[j] + h).min(eps);
+                                down[j] = (d[j] - h).max(-eps);
+                                let width = up[j] - down[j];
+                                let ((tu, xu), (td, xd)) = (truth(&n, &model, &up), truth(&n, &model, &down));
+                                let mid: V3 = std::array::from_fn(|k| (up[k] + down[k]) / 2.0);
+                                let t_slope = model.g[j] + slope(&model.h, &mid, j);
+                                let x_slope = [
+                                    model.m[j][0] + slope(&model.x1, &mid, j),
+                                    model.m[j][1] + slope(&model.x2, &mid, j),
+                                ];
+                                let fd = 1e-8 * (t_slope.abs() + x_slope[0].abs() + x_slope[1].abs());
+                                let t_err = ((tu - td) / width - t_slope).abs();
+                                let x_err =
+                                    ((xu[0] - xd[0]) / width - x_slope[0]).hypot((xu[1] - xd[1]) / width - x_slope[1]);
+                                assert!(
+                                    t_err <= b.tau_slope[j] + fd,
+                                    "tau slope error {t_err:e} bound {:e}",
+                                    b.tau_slope[j]
+                                );
+                                assert!(x_err <= b.x_slope[j] + fd, "x slope error {x_err:e} bound {:e}", b.x_slope[j]);
+                                worst[2] = worst[2].max(t_err / b.tau_slope[j]);
+                                worst[3] = worst[3].max(x_err / b.x_slope[j]);
+                            }
                         }
-                    }
                     }
                 }
             }
@@ -645,4 +693,3 @@ mod tests {
         assert!(worst.iter().all(|&w| w > 1e-3), "{worst:?}");
     }
 }
-
