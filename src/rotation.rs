@@ -30,3 +30,23 @@ pub fn try_rotation(m: &Matrix3<f64>) -> Result<Rotation3<f64>, KinematicsError>
 pub fn rot_z(angle: f64) -> Rotation3<f64> {
     Rotation3::from_axis_angle(&Vector3::z_axis(), angle)
 }
+
+/// The index of the base axis least aligned with `v` (the smallest `|v_k|`, the first among
+/// equals): crossed with `v` or projected normal to it, it gives a well-conditioned normal.
+///
+/// ```
+/// use rotacc::rotation::least_aligned_axis;
+/// use nalgebra::Vector3;
+/// assert_eq!(least_aligned_axis(&Vector3::new(0.9, -0.1, 0.4)), 1);
+/// assert_eq!(least_aligned_axis(&Vector3::new(1.0, 1.0, 1.0)), 0);
+/// ```
+pub fn least_aligned_axis(v: &Vector3<f64>) -> usize {
+    let a = v.abs();
+    if a.x <= a.y && a.x <= a.z {
+        0
+    } else if a.y <= a.z {
+        1
+    } else {
+        2
+    }
+}

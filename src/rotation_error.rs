@@ -18,6 +18,7 @@
 //! reference these are tested against.
 
 use crate::error::KinematicsError;
+use crate::rotation::least_aligned_axis;
 use crate::tilt_torsion::wrap_pi;
 use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 
@@ -28,35 +29,6 @@ pub struct ErrorPair {
     pub alpha: f64,
     /// Torsion about the axis of symmetry.
     pub beta: f64,
-}
-
-/// `tan(alpha/2)` and `tan(beta/2)`: monotone in the pair, so a maximum over samples can be
-/// taken on these and converted once (see [`HalfTangents::to_pair`]); cheaper than atan2.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HalfTangents {
-    /// `tan(alpha / 2)`.
-    pub alpha: f64,
-    /// `tan(beta / 2)`, infinite for `beta = pi`.
-    pub beta: f64,
-}
-
-impl HalfTangents {
-    /// The half-tangents of the relative rotation whose unnormalised quaternion is
-    /// `(w, v)` scaled by any positive factor (here `w' = 1 + trace`, `v' = the axial vector
-    /// of R - R^T`, i.e. `4w (w, v)`), with `axis` the unit axis of symmetry in the frame in
-    /// which `v` is expressed.
-    #[inline]
-    pub fn from_scaled_quaternion(w: f64, v: &Vector3<f64>, axis: &Vector3<f64>) -> Self {
-        let t = v.dot(axis);
-        let p = v.cross(axis).norm();
-        HalfTangents { alpha: p / t.hypot(w), beta: t.abs() / w }
-    }
-
-    /// `alpha = 2 atan(tan(alpha/2))`, likewise beta.
-    #[inline]
-    pub fn to_pair(self) -> ErrorPair {
-        ErrorPair { alpha: 2.0 * self.alpha.atan(), beta: 2.0 * self.beta.atan() }
-    }
 }
 
 impl ErrorPair {
@@ -75,6 +47,26 @@ impl ErrorPair {
     /// ```
     pub fn from_relative_quaternion(q: &UnitQuaternion<f64>, axis: &Vector3<f64>) -> Self {
         let (w, v) = if q.w >= 0.0 { (q.w, q.vector().into_owned()) } else { (-q.w, -q.vector()) };
+        Self::from_scaled_quaternion(w, &v, axis)
+    }
+
+    /// The pair of the relative rotation whose quaternion, scaled by any positive factor, is
+    /// `(w, v)` with `w >= 0` (for example `w = 1 + tr E` and `v` the axial vector of
+    /// `E - E^T`, which is `4 w` times the unit quaternion), with `axis` the unit axis of
+    /// symmetry in the frame of `v`: `alpha = 2 atan2(|v x a|, hypot(v . a, w))`,
+    /// `beta = 2 atan2(|v . a|, w)`. Both are ratios, so the scale drops out.
+    ///
+    /// ```
+    /// use rotacc::rotation_error::ErrorPair;
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use approx::assert_relative_eq;
+    /// let q = UnitQuaternion::from_euler_angles(0.01, -0.02, 0.03);
+    /// let unit = ErrorPair::from_relative_quaternion(&q, &Vector3::z());
+    /// let scaled = ErrorPair::from_scaled_quaternion(4.0 * q.w, &(q.vector() * 4.0), &Vector3::z());
+    /// assert_relative_eq!(unit.alpha, scaled.alpha, max_relative = 1e-15);
+    /// assert_relative_eq!(unit.beta, scaled.beta, max_relative = 1e-15);
+    /// ```
+    pub fn from_scaled_quaternion(w: f64, v: &Vector3<f64>, axis: &Vector3<f64>) -> Self {
         let t = v.dot(axis);
         let p = v.cross(axis).norm();
         ErrorPair { alpha: 2.0 * p.atan2(t.hypot(w)), beta: 2.0 * t.abs().atan2(w) }
@@ -120,15 +112,7 @@ impl SymmetryAxis {
     /// ```
     pub fn new(direction: Vector3<f64>) -> Result<Self, KinematicsError> {
         // The base axis least aligned with the direction makes a well-conditioned hint.
-        let a = direction.abs();
-        let hint = if a.x <= a.y && a.x <= a.z {
-            Vector3::x()
-        } else if a.y <= a.z {
-            Vector3::y()
-        } else {
-            Vector3::z()
-        };
-        Self::with_x_hint(direction, hint)
+        Self::with_x_hint(direction, Vector3::ith(least_aligned_axis(&direction), 1.0))
     }
 
     /// The unit axis, in the end-effector frame.

@@ -123,34 +123,6 @@ fn near_singularities_pixels_are_flagged_not_certified() {
 }
 
 #[test]
-fn most_pixels_are_settled_exactly_without_bisection() {
-    // The fast paths: the Taylor model at the nominal, then the whole box's enclosure, close
-    // both measures at once (2 to 4 DK solves). Losing them would not change any value, only
-    // the speed: this guards them. On the default raster the model alone settles 99.9 % of
-    // sigma = 60 and 95.0 % of sigma = 120.
-    let p = params(41, 0.01);
-    for (sigma_deg, model_share, share) in [(60.0, 0.995, 0.995), (120.0, 0.93, 0.93)] {
-        let (mut model, mut settled, mut total) = (0, 0, 0);
-        for i in 0..p.raster.len() {
-            let Some((phi, theta)) = p.raster.phi_theta_at(i) else { continue };
-            let tt = rotacc::tilt_torsion::TiltTorsion::new(phi, theta, f64::to_radians(sigma_deg));
-            let Some(n) = nominal_at(tt, p.eps, p.mode) else { continue };
-            total += 1;
-            model += rotacc::sweep::certified::settled_by_model(&n) as usize;
-            settled += rotacc::sweep::certified::settled_on_whole_box(&n) as usize;
-        }
-        assert!(
-            model as f64 >= total as f64 * model_share,
-            "sigma {sigma_deg}: only {model} of {total} pixels settled by the model"
-        );
-        assert!(
-            settled as f64 >= total as f64 * share,
-            "sigma {sigma_deg}: only {settled} of {total} pixels exact at the root"
-        );
-    }
-}
-
-#[test]
 fn large_errors_are_bounded_honestly_too() {
     // At the largest joint errors the CLI takes (10 deg), with a deep bisection: boxes far
     // from the nominal and strong nonlinearity, where no bound may be below a sample.

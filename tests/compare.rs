@@ -122,3 +122,44 @@ fn which_maps_share_the_three_fold_symmetry() {
         assert!(*change > 0.1, "{name} Euler errors look 3-fold periodic ({change:e})");
     }
 }
+
+#[test]
+fn the_comparison_calls_the_same_poses_singular_as_the_sweep() {
+    // Nominal poses whose box has a corner about 3e-12 from a singularity of leg 1 (where
+    // its `|u1 x v1|` vanishes), with the whole box on one side of it: the direct kinematics
+    // solves every corner in the working mode, but the sweep's samples refuse the one that
+    // close (SAMPLE_SINGULAR_SINE), so the comparison must too, and agree elsewhere.
+    use rotacc::agile_eye::singularity::SingularityCurve;
+    use rotacc::agile_eye::{
+        base_axis, direct_kinematics, joint_from_intermediate_axis, orientation_from_tt, platform_axes,
+        tt_from_orientation,
+    };
+    use rotacc::rotation_error::rotation_angle;
+    use rotacc::sweep::compare::compare_pixel;
+    use rotacc::sweep::{Maximizer, nominal_at};
+    let eps = 0.01f64.to_radians();
+    let (mut singular, mut regular) = (0, 0);
+    for k in 0..8 {
+        let on_curve = orientation_from_tt(SingularityCurve::all()[0].point(-1.2 + 0.3 * k as f64));
+        let v = platform_axes(&on_curve);
+        // Leg 1 is singular there (v1 = +-u1): any joint angle closes it; legs 2 and 3 by their IK.
+        let q2 = joint_from_intermediate_axis(1, &base_axis(1).cross(&v[1]).normalize());
+        let q3 = joint_from_intermediate_axis(2, &base_axis(2).cross(&v[2]).normalize());
+        // The corner (1, s2, s3) of the box just off the singular configuration, the box on
+        // the side where leg 1 keeps its sign.
+        for (offset, s2, s3) in [(1e-11, -1.0, 1.0), (-1e-11, 1.0, -1.0)] {
+            let q0 = [0.3 - eps, q2 + offset - s2 * eps, q3 - s3 * eps];
+            // The assembly mode nearest the singular pose, and its working mode.
+            let Ok(solutions) = direct_kinematics(&q0) else { continue };
+            let nearest = |a: &&rotacc::agile_eye::AssemblyMode| rotation_angle(&a.rotation, &on_curve);
+            let Some(near) = solutions.iter().min_by(|a, b| nearest(a).total_cmp(&nearest(b))) else { continue };
+            let Some(mode) = near.mode else { continue };
+            let tt = tt_from_orientation(&near.rotation);
+            let Some(n) = nominal_at(tt, eps, mode) else { continue };
+            let sweep_says = Corners.maximize(&n).is_ok();
+            assert_eq!(compare_pixel(tt, eps, mode).is_some(), sweep_says, "pose {k}, offset {offset:e}: {tt:?}");
+            if sweep_says { regular += 1 } else { singular += 1 }
+        }
+    }
+    assert!(singular > 0 && regular > 0, "{singular} singular and {regular} regular poses");
+}

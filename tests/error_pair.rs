@@ -8,7 +8,7 @@ use nalgebra::{Rotation3, Vector3};
 use rand::Rng;
 use rotacc::agile_eye::camera_axis;
 use rotacc::rotation_error::{
-    HalfTangents, SymmetryAxis, rotation_angle as angle_between, rotation_angle, rotation_angle_literal,
+    ErrorPair, SymmetryAxis, rotation_angle as angle_between, rotation_angle, rotation_angle_literal,
 };
 use rotacc::tilt_torsion::TiltTorsion;
 use std::f64::consts::PI;
@@ -78,18 +78,19 @@ fn literal_formulas_lose_digits_for_small_errors() {
 }
 
 #[test]
-fn half_tangents_match_the_pair() {
+fn the_scaled_quaternion_in_the_base_frame_gives_the_pair() {
     let mut rng = rng(3);
     let ee = camera_axis();
     for _ in 0..5_000 {
         let r0 = random_rotation(&mut rng);
         let r1 = r0 * random_small_rotation(&mut rng, 1.5);
-        // Base-frame axial vector and 1 + trace of R0^T R1, as the sweep computes them.
+        // 1 + trace of R0^T R1 and the axial vector in the base frame, sum_k R0 e_k x R1 e_k:
+        // 4w times the relative unit quaternion, its vector turned into the base frame.
         let (m0, m1) = (r0.matrix(), r1.matrix());
         let v = (0..3).fold(Vector3::zeros(), |acc, k| acc + m0.column(k).cross(&m1.column(k)));
         let w = 1.0 + (0..3).map(|k| m0.column(k).dot(&m1.column(k))).sum::<f64>();
         let d0 = r0 * ee.axis().into_inner();
-        let fast = HalfTangents::from_scaled_quaternion(w, &v, &d0).to_pair();
+        let fast = ErrorPair::from_scaled_quaternion(w, &v, &d0);
         let exact = ee.error_pair(&r0, &r1);
         assert!((fast.alpha - exact.alpha).abs() < 1e-12 && (fast.beta - exact.beta).abs() < 1e-12);
     }

@@ -98,8 +98,10 @@ fn grid_counts_evaluations_and_classifies_locations() {
     for px in &slice.pixels {
         if let Pixel::Valid(m) = px {
             assert_eq!(m.evaluations, 64);
-            let ends = m.alpha.offsets.iter().filter(|d| (d.abs() - p.eps).abs() < 1e-18).count();
-            assert_eq!(BoxLocation::from_ends(ends), m.alpha.location);
+            // With 4 samples per joint the offsets are +-eps (the ends) and +-eps/3.
+            let ends = m.alpha.offsets.iter().filter(|d| d.abs() > p.eps / 2.0).count();
+            let expected = [BoxLocation::Inside, BoxLocation::Face, BoxLocation::Edge, BoxLocation::Corner][ends];
+            assert_eq!(expected, m.alpha.location);
         }
     }
 }

@@ -15,7 +15,7 @@
 
 use super::{Joints, WorkingMode, intermediate_axes, platform_axes, rotation_from_platform_axes, working_mode_of};
 use crate::error::KinematicsError;
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Rotation3, Vector3};
 
 /// Below this the closed form has no well-defined non-trivial root (`|c|`) or `v1` (`|v3 x w1|`):
 /// the input is at a singularity, where the direct kinematics has a continuum of solutions.
@@ -184,7 +184,7 @@ pub fn direct_kinematics_newton(q: &Joints, start: &Rotation3<f64>) -> Result<Ro
         if f.amax() <= 1e-15 {
             return Ok(r);
         }
-        let a = Matrix3::from_rows(&[0, 1, 2].map(|i| w[i].cross(&v[i]).transpose()));
+        let a = super::jacobian::a_matrix(&w, &v);
         let omega = a
             .lu()
             .solve(&f)

@@ -18,14 +18,31 @@ pub struct Jacobian {
     pub b: Vector3<f64>,
 }
 
+/// The rows `A_i = w_i x v_i` of `A`, at intermediate axes `w` and platform axes `v`.
+#[inline]
+pub fn a_rows(w: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
+    [0, 1, 2].map(|i| w[i].cross(&v[i]))
+}
+
+/// `A`, rows `A_i = (w_i x v_i)^T`, at intermediate axes `w` and platform axes `v`.
+#[inline]
+pub fn a_matrix(w: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3]) -> Matrix3<f64> {
+    Matrix3::from_rows(&a_rows(w, v).map(|row| row.transpose()))
+}
+
+/// The diagonal of `B`, `B_ii = (u_i x w_i) . v_i`, at intermediate axes `w` and platform
+/// axes `v`.
+#[inline]
+pub fn b_diagonal(w: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3]) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| base_axis(i).cross(&w[i]).dot(&v[i]))
+}
+
 impl Jacobian {
     /// At joints `q` and platform orientation `r` (assumed to close the loops).
     pub fn new(q: &Joints, r: &Rotation3<f64>) -> Self {
         let w = intermediate_axes(q);
         let v = platform_axes(r);
-        let a = Matrix3::from_rows(&[0, 1, 2].map(|i| w[i].cross(&v[i]).transpose()));
-        let b = Vector3::from_fn(|i, _| base_axis(i).cross(&w[i]).dot(&v[i]));
-        Jacobian { a, b }
+        Jacobian { a: a_matrix(&w, &v), b: b_diagonal(&w, &v) }
     }
 
     /// `det A` (zero at Type 2 singularities).

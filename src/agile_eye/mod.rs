@@ -38,11 +38,6 @@ pub fn base_axis(i: usize) -> Vector3<f64> {
     Vector3::ith(i, 1.0)
 }
 
-/// The platform axes `v_i'` in the platform frame: `e2, e3, e1`.
-pub fn platform_axis_local(i: usize) -> Vector3<f64> {
-    Vector3::ith((i + 1) % 3, 1.0)
-}
-
 /// The platform axes in the base frame, `v_i = R v_i'`: the columns 2, 3, 1 of `R`.
 #[inline]
 pub fn platform_axes(r: &Rotation3<f64>) -> [Vector3<f64>; 3] {

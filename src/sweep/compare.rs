@@ -7,8 +7,8 @@
 //! evaluates the 8 corners of each pixel's box (the certified method confirms corner maxima
 //! for alpha and beta at eps = 0.01 deg).
 
+use super::joint_box::{VERTEX_SIGNS, vertex};
 use super::{Pixel, Raster, SweepParams, nominal_at};
-use crate::agile_eye::dk::solve_platform_axes;
 use crate::agile_eye::{camera_axis, rotation_from_platform_axes, tt_frame};
 use crate::euler::{Convention, angle_errors};
 use crate::rotation_error::{ErrorPair, rotation_angle};
@@ -52,9 +52,7 @@ fn pair_seen_in(
     // Scaled quaternion of E: (1 + tr E, axial vector of E - E^T) = (4 + tr e, ...).
     let w = 4.0 + e.trace();
     let s = nalgebra::Vector3::new(e[(2, 1)] - e[(1, 2)], e[(0, 2)] - e[(2, 0)], e[(1, 0)] - e[(0, 1)]);
-    let t = s.dot(axis);
-    let p = s.cross(axis).norm();
-    ErrorPair { alpha: 2.0 * p.atan2(t.hypot(w)), beta: 2.0 * t.abs().atan2(w) }
+    ErrorPair::from_scaled_quaternion(w, &s, axis)
 }
 
 /// One slice of the comparison, row-major like [`super::Slice`]; `None` outside the disc
@@ -83,10 +81,9 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
     let axis = camera_axis().axis().into_inner();
     let mut out =
         CompareMax { euler: [[[0.0; 3]; 2]; 2], pair: [[0.0; 2]; 2], rotation_angle: 0.0, tilt_share: f64::NAN };
-    for k in 0..8 {
-        let d = [0, 1, 2].map(|i| if k >> i & 1 == 1 { eps } else { -eps });
-        let w = n.axes(&d);
-        let (v, _) = solve_platform_axes(&w, &n.signs)?;
+    for signs in &VERTEX_SIGNS {
+        // Through the sweep's own solve, so that the comparison calls the same poses singular.
+        let (v, _) = n.solve(&n.axes(&vertex(eps, signs))).ok()?;
         let r1 = rotation_from_platform_axes(&v);
         for (ci, c) in Convention::ALL.iter().enumerate() {
             for (fi, g) in frames.iter().enumerate() {

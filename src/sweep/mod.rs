@@ -7,13 +7,19 @@
 
 pub mod certified;
 pub mod compare;
+pub mod grid;
+pub mod joint_box;
 pub mod method;
+pub mod nominal;
 pub mod raster;
 pub mod stats;
 pub mod symmetry;
 
 pub use certified::Certified;
-pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, PixelMax};
+pub use grid::{Corners, Grid};
+pub use joint_box::BoxLocation;
+pub use method::{Extremum, Maximizer, PixelMax};
+pub use nominal::{LeftAssemblyMode, Nominal};
 pub use raster::Raster;
 pub use stats::SliceStats;
 
@@ -100,11 +106,6 @@ impl Slice {
     /// Relative gap of beta, for certifying methods (NaN elsewhere).
     pub fn beta_gap(&self) -> Vec<f32> {
         self.map(|m| m.beta.relative_gap().unwrap_or(f64::NAN))
-    }
-
-    /// Whether the method gave upper bounds (a certifying method).
-    pub fn has_bounds(&self) -> bool {
-        self.pixels.iter().any(|p| matches!(p, Pixel::Valid(m) if m.certified.is_some()))
     }
 
     /// The T&T angles of pixel `index` in this slice.

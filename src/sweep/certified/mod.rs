@@ -1,0 +1,172 @@
+//! The certified method: the largest alpha and beta over the joint-error box, each with a
+//! proven upper bound beside the value attained. A pixel is certified where both gaps
+//! `upper - lower` are at most `tol * lower`. `docs/method.md` explains the method whole.
+//!
+//! A pixel goes through three stages, each settling what it can:
+//!
+//! 1. `taylor/`: a second-order Taylor model of the DK at the nominal pose, over the whole
+//!    box, with proven remainders: where both maxima are proven at vertices, two DK solves.
+//! 2. `whole_box.rs`: the whole box's enclosure (`enclosure.rs`, `refine.rs`) and the
+//!    per-measure analyses (`tilt.rs`, `twist.rs`), which settle most of the rest.
+//! 3. `search.rs`: best-first branch and bound of each measure (the tilt, then the twist up
+//!    and down) on regions of the box (`region.rs`), bounded by their parents' linear
+//!    models (`model.rs`) and by their own enclosures, shared through `cache.rs`.
+//!
+//! Every stage samples the DK through `pixel.rs` (the sweep's own solve, so that every
+//! method sees the same bits and calls the same pixels singular) and proves its inequalities
+//! with the margin of `margin.rs`. Dependencies run one way: this module uses the stages,
+//! the stages use the analyses, and those the enclosures, regions and samples.
+
+mod cache;
+mod enclosure;
+mod margin;
+mod measure;
+mod model;
+mod pixel;
+mod recycle;
+mod refine;
+mod region;
+mod search;
+mod taylor;
+mod tilt;
+mod truncated_box;
+mod twist;
+mod whole_box;
+
+use super::method::{Maximizer, PixelMax};
+use super::nominal::{LeftAssemblyMode, Nominal};
+use cache::EnclosureCache;
+use enclosure::Enclosure;
+use measure::Measure;
+use pixel::Sampler;
+use search::{Bracket, Goal, ascend, search};
+use tilt::Tilt;
+use twist::Twist;
+use whole_box::{WholeBox, settle_whole_box};
+
+/// `--method certified`: proven maxima to a relative tolerance.
+#[derive(Clone, Copy, Debug)]
+pub struct Certified {
+    /// Relative gap `(upper - lower) / lower` to reach.
+    pub tol: f64,
+    /// Largest number of regions analysed per measure and pixel.
+    pub budget: usize,
+}
+
+impl Default for Certified {
+    fn default() -> Self {
+        Certified { tol: 1e-4, budget: 256 }
+    }
+}
+
+impl Maximizer for Certified {
+    fn name(&self) -> &'static str {
+        "certified"
+    }
+
+    fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
+        let px = Sampler::new(n);
+        if let Some(pixel) = taylor::settle(&px) {
+            return Ok(pixel);
+        }
+        match settle_whole_box(&px) {
+            WholeBox::Settled(pixel) => Ok(pixel),
+            WholeBox::Open(root) => self.search_pixel(&px, root.as_ref()),
+        }
+    }
+}
+
+/// Whether the certified method settles the pixel of `n` on the whole box, both measures'
+/// maxima proven at vertices without bisection (by the Taylor model or the whole box's
+/// enclosure).
+pub fn settled_on_whole_box(n: &Nominal) -> bool {
+    let px = Sampler::new(n);
+    taylor::settle(&px).is_some() || matches!(settle_whole_box(&px), WholeBox::Settled(_))
+}
+
+impl Certified {
+    /// The branch and bound of each measure, from the whole box's enclosure `root`. Where a
+    /// measure's search gives up, the pixel is uncertified, and the rest is spent on one
+    /// region per measure: their corners' values.
+    fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
+        let mut cache = EnclosureCache::default();
+        let goal = |budget: usize, floor: f64| Goal { budget, tol: self.tol, floor };
+        let budget_after = |b: &Bracket| if b.converged { self.budget } else { 1 };
+        let a = search(px, &mut cache, root, &Tilt, goal(self.budget, f64::NEG_INFINITY))?;
+        let a = polish(px, root, a, &Tilt);
+        let budget = budget_after(&a);
+        let plus = search(px, &mut cache, root, &Twist::UP, goal(budget, f64::NEG_INFINITY))?;
+        let plus = polish(px, root, plus, &Twist::UP);
+        let minus = search(px, &mut cache, root, &Twist::DOWN, goal(budget.min(budget_after(&plus)), plus.lower))?;
+        // Twisting the other way matters only if it can beat the first way.
+        let minus = if minus.upper > plus.lower { polish(px, root, minus, &Twist::DOWN) } else { minus };
+        let beta = if minus.lower > plus.lower { minus } else { plus };
+        let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
+        let beta_converged = beta_upper <= beta.lower * (1.0 + self.tol);
+        let alpha_lower = px.sample(a.at)?.alpha();
+        let alpha_upper = if a.upper <= a.lower { alpha_lower } else { Tilt.radians(a.upper).max(alpha_lower) };
+        let alpha = (alpha_lower, a.at, alpha_upper);
+        Ok(px.result(alpha, (beta.lower, beta.at, beta_upper), a.converged && beta_converged))
+    }
+}
+
+/// Where a search closed its gap but did not prove its maximum at a point, its attained
+/// value is raised uphill, so that it is never below any sample of the box near it (the
+/// grid's, say); the ascent's steps follow the curvature bound of the whole box's enclosure
+/// (where there is none, it runs to its finest step).
+fn polish<M: Measure>(px: &Sampler, root: Option<&Enclosure>, b: Bracket, measure: &M) -> Bracket {
+    let curvature = root.map_or(f64::INFINITY, |e| measure.curvature(e, b.lower));
+    if b.converged && b.upper > b.lower { ascend(px, b, measure, curvature) } else { b }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::sweep::{Raster, nominal_at};
+    use crate::tilt_torsion::TiltTorsion;
+
+    #[test]
+    fn the_taylor_model_and_the_enclosures_agree_where_both_certify() {
+        // Two independent proofs: where the model settles a pixel, the enclosures and the
+        // search (run without it) must find the same vertices and values where they settle
+        // it exactly, and bounds that contain the model's value where they only close the gap.
+        let raster = Raster { pixels: 41, theta_max: 90f64.to_radians() };
+        let m = Certified::default();
+        let (mut exact, mut bracketed) = (0, 0);
+        for (sigma, eps_deg) in [(0.0, 0.01), (120.0, 0.01f64), (60.0, 0.1), (120.0, 0.1)] {
+            for i in 0..raster.len() {
+                let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
+                let tt = TiltTorsion::new(phi, theta, f64::to_radians(sigma));
+                let Some(n) = nominal_at(tt, eps_deg.to_radians(), WorkingMode::HOME) else { continue };
+                let Some(model) = taylor::settle(&Sampler::new(&n)) else { continue };
+                let px = Sampler::new(&n);
+                let other = match settle_whole_box(&px) {
+                    WholeBox::Settled(p) => p,
+                    WholeBox::Open(root) => match m.search_pixel(&px, root.as_ref()) {
+                        Ok(p) => p,
+                        Err(_) => continue,
+                    },
+                };
+                if other.certified != Some(true) {
+                    continue;
+                }
+                for (t, o) in [(model.alpha, other.alpha), (model.beta, other.beta)] {
+                    assert_eq!(t.upper, Some(t.value), "the model proves its maxima exactly");
+                    let upper = o.upper.unwrap();
+                    if upper == o.value {
+                        // The same value; where two vertices tie exactly, perhaps at the other.
+                        let same = t.value == o.value || (t.value - o.value).abs() <= 1e-15 * o.value;
+                        assert!(same, "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        exact += 1;
+                    } else {
+                        let inside = o.value <= t.value * (1.0 + 1e-12) && t.value <= upper * (1.0 + 1e-12);
+                        assert!(inside, "pixel {i} at sigma {sigma}: {t:?} against {o:?}");
+                        bracketed += 1;
+                    }
+                }
+            }
+        }
+        assert!(exact > 3000 && bracketed > 0, "{exact} exact, {bracketed} bracketed");
+    }
+}

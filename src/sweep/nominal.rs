@@ -1,0 +1,150 @@
+//! A nominal pose prepared for evaluating the error pair of perturbed poses: the one place
+//! where every method solves the direct kinematics of a sample and measures it.
+
+use crate::agile_eye::dk::solve_platform_axes;
+use crate::agile_eye::ik::intermediate_axes_closing;
+use crate::agile_eye::{base_axis, platform_axes};
+use nalgebra::{Rotation3, Vector3};
+
+/// A nominal pose prepared for fast evaluation of the error pair of perturbed poses.
+#[derive(Clone, Copy, Debug)]
+pub struct Nominal {
+    /// Joint-error half-width, radians.
+    pub eps: f64,
+    /// Working-mode signs `eps_i`.
+    pub signs: [f64; 3],
+    /// Nominal platform axes `v_i` (base frame).
+    pub(crate) v0: [Vector3<f64>; 3],
+    /// `d0 x v0_i`, so that the twist `(sum_i v0_i x v_i) . d0 = sum_i v_i . (d0 x v0_i)`.
+    pub(crate) g: [Vector3<f64>; 3],
+    /// Nominal axis of symmetry in the base frame, `d0 = R0 a`.
+    pub(crate) d0: Vector3<f64>,
+    /// The axis of symmetry in the platform frame, reordered to the platform axes:
+    /// `R a = a_x v3 + a_y v1 + a_z v2`.
+    pub(crate) a: [f64; 3],
+    /// Nominal intermediate axes `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|` (the IK's) and
+    /// `u_i x w0_i`: turning joint `i` by `d` gives `w_i = cos d w0_i + sin d (u_i x w0_i)`.
+    pub(crate) w0: [Vector3<f64>; 3],
+    pub(crate) uw0: [Vector3<f64>; 3],
+}
+
+/// The measures of a pose against the nominal, as every method computes them. Tilt:
+/// `tan(alpha/2) = |d0 x d1| / (1 + d0 . d1)`. Torsion: the relative rotation's quaternion
+/// scaled by `4w` is `(1 + tr, sum_i v0_i x v_i)` in the base frame, and its twist about `d0`
+/// gives `tan(beta/2) = |t| / (1 + tr)`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PoseMeasures {
+    /// `1 + tr(R0^T R)`.
+    pub one_plus_trace: f64,
+    /// The scaled twist `t = (sum_i v0_i x v_i) . d0`.
+    pub twist: f64,
+    /// The axis of symmetry `d1 = R a`.
+    pub d1: Vector3<f64>,
+    /// `|d0 x d1|^2 = sin^2 alpha`.
+    pub sin2_alpha: f64,
+    /// `1 + d0 . d1 = 1 + cos alpha`.
+    pub one_plus_cos: f64,
+}
+
+impl PoseMeasures {
+    /// `tan^2(alpha/2)`.
+    #[inline(always)]
+    pub fn tan2_half_alpha(&self) -> f64 {
+        self.sin2_alpha / (self.one_plus_cos * self.one_plus_cos)
+    }
+
+    /// `tan^2(beta/2)`.
+    #[inline(always)]
+    pub fn tan2_half_beta(&self) -> f64 {
+        self.twist * self.twist / (self.one_plus_trace * self.one_plus_trace)
+    }
+}
+
+/// An angle from the square of the tangent of its half, `2 atan(sqrt(t2))`.
+#[inline(always)]
+pub(crate) fn angle_of_tan2_half(t2: f64) -> f64 {
+    2.0 * t2.sqrt().atan()
+}
+
+/// A perturbed pose the sweep must not give a number for: the direct kinematics
+/// degenerates, leaves the nominal's working mode (a singularity was crossed), or lands
+/// more than 120 deg away (another assembly mode).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LeftAssemblyMode;
+
+/// Below this `min |u_i x v_i|` at a sample the pixel counts as singular.
+pub const SAMPLE_SINGULAR_SINE: f64 = 1e-9;
+
+impl Nominal {
+    /// Prepares the nominal pose `r0` in working mode `signs`, with the unit axis of symmetry
+    /// `axis` in the platform frame. Its intermediate axes are the inverse kinematics',
+    /// `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|`; `None` where a leg is serially singular
+    /// (`|u_i x v0_i| < LEG_SINGULAR_SINE`, where the IK is undefined).
+    pub fn new(r0: &Rotation3<f64>, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Option<Self> {
+        let v0 = platform_axes(r0);
+        let d0 = r0 * axis;
+        let g = v0.map(|v| d0.cross(&v));
+        let w0 = intermediate_axes_closing(&v0, &signs).ok()?;
+        let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
+        Some(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0 })
+    }
+
+    /// The intermediate axis of leg `i` with its joint turned from the nominal by an offset
+    /// `d` given as `d.sin_cos()`. Every method computes perturbed axes through this, so that
+    /// at a common offset they see the same bits.
+    #[inline(always)]
+    pub fn axis(&self, i: usize, (sin, cos): (f64, f64)) -> Vector3<f64> {
+        self.w0[i] * cos + self.uw0[i] * sin
+    }
+
+    /// The three intermediate axes at joint offsets `dq`.
+    pub fn axes(&self, dq: &[f64; 3]) -> [Vector3<f64>; 3] {
+        [0, 1, 2].map(|i| self.axis(i, dq[i].sin_cos()))
+    }
+
+    /// The DK in the nominal's working mode at the perturbed intermediate axes `w`, with its
+    /// measures; [`LeftAssemblyMode`] where the sample is degenerate, lands more than 120 deg
+    /// from the nominal (`1 + tr = 2 + 2 cos(angle)` below 1) or within
+    /// [`SAMPLE_SINGULAR_SINE`] of a leg singularity. Every method evaluates samples through
+    /// this, so that they agree to the bit and call the same pixels singular.
+    #[inline(always)]
+    pub(crate) fn solve(&self, w: &[Vector3<f64>; 3]) -> Result<([Vector3<f64>; 3], PoseMeasures), LeftAssemblyMode> {
+        let (v, min_sine) = solve_platform_axes(w, &self.signs).ok_or(LeftAssemblyMode)?;
+        let m = self.measures(&v);
+        if !(m.one_plus_trace >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+            return Err(LeftAssemblyMode);
+        }
+        Ok((v, m))
+    }
+
+    /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).
+    #[inline(always)]
+    pub(crate) fn measures(&self, v: &[Vector3<f64>; 3]) -> PoseMeasures {
+        let one_plus_trace = 1.0 + self.v0[0].dot(&v[0]) + self.v0[1].dot(&v[1]) + self.v0[2].dot(&v[2]);
+        let twist = self.g[0].dot(&v[0]) + self.g[1].dot(&v[1]) + self.g[2].dot(&v[2]);
+        let d1 = v[0] * self.a[0] + v[1] * self.a[1] + v[2] * self.a[2];
+        let sin2_alpha = self.d0.cross(&d1).norm_squared();
+        PoseMeasures { one_plus_trace, twist, d1, sin2_alpha, one_plus_cos: 1.0 + self.d0.dot(&d1) }
+    }
+
+    /// `(tan^2(alpha/2), tan^2(beta/2))` at the perturbed intermediate axes `w`, both
+    /// monotone in the pair.
+    #[inline(always)]
+    pub fn half_tangents_sq(&self, w: &[Vector3<f64>; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+        let (_, m) = self.solve(w)?;
+        Ok((m.tan2_half_alpha(), m.tan2_half_beta()))
+    }
+
+    /// The error pair (radians) at joint offsets `dq` (radians).
+    pub fn error_at(&self, dq: &[f64; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
+        let (a2, b2) = self.half_tangents_sq(&self.axes(dq))?;
+        Ok((angle_of_tan2_half(a2), angle_of_tan2_half(b2)))
+    }
+
+    /// The part of `x` normal to the nominal axis of symmetry, `x - d0 (d0 . x)`: for the
+    /// axis `d1`, a vector of length `sin alpha`.
+    #[inline(always)]
+    pub(crate) fn normal_part(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        x - self.d0 * self.d0.dot(x)
+    }
+}
