@@ -95,9 +95,14 @@ fn at_signs(h: &Quadratic, s: &PerAxis) -> f64 {
 /// model does not settle it. Norm bounds of the residual first; next to singularities, the
 /// finer ones leg by leg.
 pub(super) fn settle(px: &Sampler) -> Option<PixelMax> {
-    let settled = |model: &Expansion| Some((vertices::twist_max(px, model)?, vertices::tilt_max(px, model)?));
-    let (twist, alpha) = Expansion::new(px.n, false)
-        .and_then(|m| settled(&m))
-        .or_else(|| Expansion::new(px.n, true).and_then(|m| settled(&m)))?;
+    let (twist, alpha) = maxima(px, false).or_else(|| maxima(px, true))?;
     Some(px.result((alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
+}
+
+/// The twist's and the tilt's maxima with their vertices, from the model with the residual
+/// bounded leg by leg where `refined`.
+fn maxima(px: &Sampler, refined: bool) -> Option<((f64, [f64; 3]), (f64, [f64; 3]))> {
+    // Borrowed where it is built: the model is a few hundred bytes, not worth a move.
+    let Some(model) = &Expansion::new(px.n, refined) else { return None };
+    Some((vertices::twist_max(px, model)?, vertices::tilt_max(px, model)?))
 }
