@@ -12,7 +12,7 @@ fn main() {
 
 fn params(pixels: usize) -> SweepParams {
     SweepParams {
-        sigmas_deg: vec![0.0, 30.0, 60.0, 90.0, 120.0],
+        sigmas_deg: vec![0, 30, 60, 90, 120],
         raster: Raster { pixels, theta_max: 90f64.to_radians() },
         eps: 0.01f64.to_radians(),
         mode: WorkingMode::HOME,
@@ -29,7 +29,7 @@ fn run(p: &SweepParams, m: &dyn Maximizer) -> u64 {
 #[divan::bench(sample_count = 10)]
 fn grid_inner_loop(bencher: divan::Bencher) {
     let mut p = params(61);
-    p.sigmas_deg = vec![0.0];
+    p.sigmas_deg = vec![0];
     let evaluations = run(&p, &Grid { samples: 11 });
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Grid { samples: 11 }));
 }

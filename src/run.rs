@@ -310,7 +310,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let params = Parameters::of(args, threads);
     let raster = Raster { pixels: args.pixels, theta_max: args.theta_max.to_radians() };
     let sweep_params = SweepParams {
-        sigmas_deg: args.sigma.0.iter().map(|&s| s as f64).collect(),
+        sigmas_deg: args.sigma.0.clone(),
         raster,
         eps: args.eps.to_radians(),
         mode: args.mode.main(),
@@ -387,7 +387,7 @@ fn log_all_modes(
     layout: &Layout,
     pool: &rayon::ThreadPool,
     params: &SweepParams,
-    sigma_deg: f64,
+    sigma_deg: i64,
     main: &crate::sweep::Slice,
     method: &dyn Maximizer,
 ) -> Result<()> {
@@ -405,7 +405,7 @@ fn log_all_modes(
     let poses: Vec<(f64, f64)> =
         (0..40).map(|k| (0.37 + 0.71 * k as f64, layout.raster.theta_max * (0.05 + 0.023 * k as f64))).collect();
     let check =
-        pool.install(|| crate::sweep::symmetry::check(&poses, sigma_deg.to_radians(), params.eps, params.mode, method));
+        pool.install(|| crate::sweep::symmetry::check(&poses, crate::sweep::torsion(sigma_deg), params.eps, params.mode, method));
     rec.log("modes/notes", &rerun::TextDocument::from_markdown(record::modes_markdown(sigma_deg, across, &check)))?;
     Ok(())
 }

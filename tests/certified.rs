@@ -27,7 +27,7 @@ fn valid(s: &Slice) -> Vec<(usize, PixelMax)> {
 #[test]
 fn certified_is_never_below_the_grid() {
     let mut certified_pixels = 0;
-    for (eps_deg, sigma_deg) in [(0.01, 0.0), (0.01, 120.0), (0.01, 60.0), (0.5, 30.0)] {
+    for (eps_deg, sigma_deg) in [(0.01, 0), (0.01, 120), (0.01, 60), (0.5, 30)] {
         let p = params(21, eps_deg);
         let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
         for n in [5, 11, 21] {
@@ -63,7 +63,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
     // sigma = 0 has its singular crosses inside the disc and sigma = 120 the C- curves:
     // every pixel certified after bisection (more than 8 DK solves) is included, and every
     // one next to a pixel that is singular or could not be certified.
-    for sigma_deg in [0.0, 90.0, 120.0] {
+    for sigma_deg in [0, 90, 120] {
         let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
         let hard = |i: usize| match cert.pixels.get(i) {
             Some(Pixel::Singular) => true,
@@ -110,7 +110,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
 fn near_singularities_pixels_are_flagged_not_certified() {
     // At sigma = 120 deg the slice contains the C- curves: some pixels cannot be certified.
     let p = params(61, 0.01);
-    let cert = sweep_slice(&p, 120.0, &Certified::default(), &|_| {});
+    let cert = sweep_slice(&p, 120, &Certified::default(), &|_| {});
     let stats = cert.stats();
     let uncertified = stats.uncertified.unwrap();
     assert!(uncertified > 0 && uncertified < stats.pixels.valid / 2, "{uncertified} of {}", stats.pixels.valid);
@@ -157,7 +157,7 @@ fn large_errors_are_bounded_honestly_too() {
     let mut rng = common::rng(41);
     let p = params(15, 10.0);
     let mut checked = 0;
-    for sigma_deg in [0.0, 60.0] {
+    for sigma_deg in [0, 60] {
         let cert = sweep_slice(&p, sigma_deg, &Certified { budget: 4096, ..Certified::default() }, &|_| {});
         for (i, m) in valid(&cert) {
             let n = nominal_at(cert.tt_at(i).unwrap(), p.eps, p.mode).unwrap();

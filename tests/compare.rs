@@ -8,7 +8,7 @@ use rotacc::sweep::{Corners, Pixel, Raster, SweepParams, sweep_slice};
 
 fn params() -> SweepParams {
     SweepParams {
-        sigmas_deg: vec![0.0, 30.0, 60.0, 90.0, 120.0],
+        sigmas_deg: vec![0, 30, 60, 90, 120],
         raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
         eps: 0.01f64.to_radians(),
         mode: WorkingMode::HOME,
@@ -73,12 +73,12 @@ fn single_angle_lies_between_the_larger_of_the_pair_and_their_sum() {
 #[test]
 fn the_compare_note_states_this_sweeps_numbers() {
     let p = params();
-    let sweep = sweep_slice(&p, 0.0, &Corners, &|_| {});
-    let md = rotacc::record::compare_markdown(&compare_slice(&p, 0.0, &sweep.pixels));
+    let sweep = sweep_slice(&p, 0, &Corners, &|_| {});
+    let md = rotacc::record::compare_markdown(&compare_slice(&p, 0, &sweep.pixels));
     if std::env::var("SHOW_NOTE").is_ok() {
         let mut big = p.clone();
         big.raster.pixels = 181;
-        for s in [0.0, 30.0, 60.0, 90.0, 120.0] {
+        for s in [0, 30, 60, 90, 120] {
             let sw = sweep_slice(&big, s, &Corners, &|_| {});
             println!("{}", rotacc::record::compare_markdown(&compare_slice(&big, s, &sw.pixels)));
         }

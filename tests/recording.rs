@@ -154,7 +154,7 @@ fn recording_snapshot() {
 fn map_values_equal_the_engine_output() {
     let (_dir, _, chunks, _) = recorded();
     let params = SweepParams {
-        sigmas_deg: vec![0.0, 120.0],
+        sigmas_deg: vec![0, 120],
         raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
         eps: 0.02f64.to_radians(),
         mode: WorkingMode::HOME,
@@ -163,7 +163,7 @@ fn map_values_equal_the_engine_output() {
     let beta = depth_maps(&chunks, "/maps/beta_max_deg");
     assert_eq!(alpha.keys().copied().collect::<Vec<_>>(), vec![0, 120]);
     for sigma in [0i64, 120] {
-        let slice = sweep_slice(&params, sigma as f64, &Grid { samples: 3 }, &|_| {});
+        let slice = sweep_slice(&params, sigma, &Grid { samples: 3 }, &|_| {});
         let (ea, eb) = (slice.alpha_max_deg(), slice.beta_max_deg());
         // The center, a pixel on each axis, and every 37th pixel.
         for index in [15 + 15 * 31, 15 + 2 * 31, 28 + 15 * 31].into_iter().chain((0..31 * 31).step_by(37)) {

@@ -7,14 +7,14 @@ use rotacc::tilt_torsion::TiltTorsion;
 
 fn params(pixels: usize, eps_deg: f64, mode: WorkingMode) -> SweepParams {
     SweepParams {
-        sigmas_deg: vec![0.0],
+        sigmas_deg: vec![0],
         raster: Raster { pixels, theta_max: 90f64.to_radians() },
         eps: eps_deg.to_radians(),
         mode,
     }
 }
 
-fn run(p: &SweepParams, sigma_deg: f64, m: &dyn Maximizer) -> rotacc::sweep::Slice {
+fn run(p: &SweepParams, sigma_deg: i64, m: &dyn Maximizer) -> rotacc::sweep::Slice {
     sweep_slice(p, sigma_deg, m, &|_| {})
 }
 
@@ -44,7 +44,7 @@ fn pixels_agree_with_newton_and_the_literal_formulas() {
     // eps = 0.5 deg keeps alpha above 1e-3 rad, where eqs. 1-2 are accurate to ~1e-12.
     for mode in [WorkingMode::HOME, "-+-".parse().unwrap()] {
         let p = params(15, 0.5, mode);
-        for sigma_deg in [0.0, 90.0] {
+        for sigma_deg in [0, 90] {
             let slice = run(&p, sigma_deg, &Grid { samples: 5 });
             let mut checked = 0;
             for (index, px) in slice.pixels.iter().enumerate().step_by(7) {
@@ -63,7 +63,7 @@ fn pixels_agree_with_newton_and_the_literal_formulas() {
 #[test]
 fn corners_never_exceed_the_grid_and_match_it_where_the_grid_peaks_at_a_corner() {
     let p = params(31, 0.01, WorkingMode::HOME);
-    for sigma_deg in [0.0, 60.0, 120.0] {
+    for sigma_deg in [0, 60, 120] {
         let grid = run(&p, sigma_deg, &Grid { samples: 7 });
         let corners = run(&p, sigma_deg, &Corners);
         let mut equal = 0;
@@ -94,7 +94,7 @@ fn corners_never_exceed_the_grid_and_match_it_where_the_grid_peaks_at_a_corner()
 #[test]
 fn grid_counts_evaluations_and_classifies_locations() {
     let p = params(9, 0.01, WorkingMode::HOME);
-    let slice = run(&p, 30.0, &Grid { samples: 4 });
+    let slice = run(&p, 30, &Grid { samples: 4 });
     for px in &slice.pixels {
         if let Pixel::Valid(m) = px {
             assert_eq!(m.evaluations, 64);
@@ -143,9 +143,9 @@ fn results_are_bitwise_identical_for_one_and_two_threads_and_across_runs() {
     for m in methods {
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
         let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        let a = one.install(|| run(&p, 120.0, m));
-        let b = two.install(|| run(&p, 120.0, m));
-        let c = two.install(|| run(&p, 120.0, m));
+        let a = one.install(|| run(&p, 120, m));
+        let b = two.install(|| run(&p, 120, m));
+        let c = two.install(|| run(&p, 120, m));
         let bits = |s: &rotacc::sweep::Slice| -> Vec<u32> {
             s.alpha_max_deg().iter().chain(s.beta_max_deg().iter()).map(|x| x.to_bits()).collect()
         };
@@ -160,7 +160,7 @@ fn results_are_bitwise_identical_for_one_and_two_threads_and_across_runs() {
 fn singular_pixels_are_nan_and_counted_never_numbers() {
     // At sigma = 120 deg the slice contains the C- curves: some pixels must be singular.
     let p = params(181, 0.01, WorkingMode::HOME);
-    let slice = run(&p, 120.0, &Corners);
+    let slice = run(&p, 120, &Corners);
     let stats = slice.stats();
     assert!(stats.pixels.singular > 0);
     let alpha = slice.alpha_max_deg();
@@ -178,7 +178,7 @@ fn the_sweeps_nominal_poses_are_nominal_at_to_the_bit() {
     use rotacc::sweep::{Certified, nominal_at};
     for pixels in [21, 15, 21] {
         let p = params(pixels, 0.01, WorkingMode::HOME);
-        for sigma_deg in [0.0, 120.0] {
+        for sigma_deg in [0, 120] {
             for m in [&Corners as &dyn Maximizer, &Certified::default()] {
                 let slice = run(&p, sigma_deg, m);
                 let mut compared = 0;

@@ -249,8 +249,7 @@ pub fn log_slice(
     stats: &SliceStats,
     mode: WorkingMode,
 ) -> rerun::RecordingStreamResult<()> {
-    let sigma_deg = slice.sigma_deg.round() as i64;
-    rec.set_time_sequence(TIMELINE, sigma_deg);
+    rec.set_time_sequence(TIMELINE, slice.sigma_deg);
     log_maps(rec, layout, slice)?;
     log_slice_singularities(rec, layout, slice)?;
     log_worst_pose(rec, slice, stats, mode)?;
@@ -305,7 +304,7 @@ fn log_maps(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::Rec
 
 fn log_slice_singularities(rec: &RecordingStream, layout: &Layout, slice: &Slice) -> rerun::RecordingStreamResult<()> {
     let raster = &layout.raster;
-    let crosses = geometry::slice_crosses(raster, slice.sigma);
+    let crosses = geometry::slice_crosses(raster, slice.sigma());
     let size = raster.pixels as f32 / 45.0;
     let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
     let labels: Vec<String> = crosses.iter().flat_map(|(c, _)| [c.name(), String::new()]).collect();
@@ -317,7 +316,7 @@ fn log_slice_singularities(rec: &RecordingStream, layout: &Layout, slice: &Slice
             .with_radii([rerun::Radius::new_ui_points(1.5)])
             .with_draw_order(60.0),
     )?;
-    let curves = geometry::slice_curves(raster, slice.sigma, 6);
+    let curves = geometry::slice_curves(raster, slice.sigma(), 6);
     let dashes: Vec<geometry::Strip2> = curves.into_iter().flat_map(|(_, d)| d).collect();
     rec.log(
         "singularities/slice/curves",
@@ -328,7 +327,7 @@ fn log_slice_singularities(rec: &RecordingStream, layout: &Layout, slice: &Slice
     )?;
     rec.log(
         "singularities/tt_space/slice",
-        &rerun::LineStrips3D::new([geometry::tt_space_slice_ring(raster.theta_max, slice.sigma)])
+        &rerun::LineStrips3D::new([geometry::tt_space_slice_ring(raster.theta_max, slice.sigma())])
             .with_colors([[255u8, 255, 255]])
             .with_radii([rerun::Radius::new_ui_points(1.0)]),
     )?;
@@ -699,7 +698,7 @@ pub fn log_mode_maps(
 }
 
 /// The note on the working modes of one slice, from measured figures.
-pub fn modes_markdown(sigma_deg: f64, across_modes: f64, check: &crate::sweep::symmetry::SymmetryCheck) -> String {
+pub fn modes_markdown(sigma_deg: i64, across_modes: f64, check: &crate::sweep::symmetry::SymmetryCheck) -> String {
     format!(
         "## Working modes and symmetry, σ = {sigma_deg}°\n\n\
          - Largest relative difference between the maps of the eight working modes, over all pixels: **{across_modes:.1e}** \

@@ -7,7 +7,7 @@
 //! evaluates the 8 corners of each pixel's box (the certified method confirms corner maxima
 //! for alpha and beta at eps = 0.01 deg).
 
-use super::{Pixel, Raster, SweepParams, nominal_at};
+use super::{Pixel, Raster, SweepParams, nominal_at, torsion};
 use crate::agile_eye::dk::solve_platform_axes;
 use crate::agile_eye::{camera_axis, rotation_from_platform_axes, tt_frame};
 use crate::euler::{Convention, angle_errors};
@@ -61,7 +61,8 @@ fn pair_seen_in(
 /// and where a pose is singular.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompareSlice {
-    pub sigma_deg: f64,
+    /// Torsion, whole degrees.
+    pub sigma_deg: i64,
     pub raster: Raster,
     pub pixels: Vec<Option<CompareMax>>,
 }
@@ -113,11 +114,11 @@ pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingM
     Some(out)
 }
 
-/// The comparison over one slice, pixels in parallel; `valid` marks the sweep's valid
-/// pixels, so that both cover the same ones.
-pub fn compare_slice(params: &SweepParams, sigma_deg: f64, sweep_pixels: &[Pixel]) -> CompareSlice {
+/// The comparison over one slice, pixels in parallel, on the pixels `sweep_pixels` (the
+/// sweep's outcomes) marks valid, so that both cover the same ones.
+pub fn compare_slice(params: &SweepParams, sigma_deg: i64, sweep_pixels: &[Pixel]) -> CompareSlice {
     let raster = params.raster;
-    let sigma = sigma_deg.to_radians();
+    let sigma = torsion(sigma_deg);
     let pixels = (0..raster.len())
         .into_par_iter()
         .with_min_len(8)

@@ -24,8 +24,8 @@ use rayon::prelude::*;
 /// What the sweep computes: one map set per torsion in `sigmas`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepParams {
-    /// Torsion slices, degrees.
-    pub sigmas_deg: Vec<f64>,
+    /// Torsion slices, whole degrees (each slice's key; [`torsion`] gives its radians).
+    pub sigmas_deg: Vec<i64>,
     /// The disc and its sampling.
     pub raster: Raster,
     /// Joint-error half-width, radians.
@@ -48,10 +48,8 @@ pub enum Pixel {
 /// One torsion slice: every pixel's outcome, row-major (`index = col + row * P`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Slice {
-    /// Torsion, degrees, as given.
-    pub sigma_deg: f64,
-    /// Torsion, radians.
-    pub sigma: f64,
+    /// Torsion, whole degrees: the slice's key ([`Slice::sigma`] gives its radians).
+    pub sigma_deg: i64,
     /// The raster the pixels are on.
     pub raster: Raster,
     /// Joint-error half-width, radians.
@@ -60,7 +58,18 @@ pub struct Slice {
     pub pixels: Vec<Pixel>,
 }
 
+/// The torsion of the slice `sigma_deg` (whole degrees), radians: the one conversion every
+/// computation of a slice uses.
+pub fn torsion(sigma_deg: i64) -> f64 {
+    (sigma_deg as f64).to_radians()
+}
+
 impl Slice {
+    /// Torsion, radians.
+    pub fn sigma(&self) -> f64 {
+        torsion(self.sigma_deg)
+    }
+
     /// A map of one quantity of the valid pixels, NaN elsewhere, as f32.
     pub fn map(&self, f: impl Fn(&PixelMax) -> f64) -> Vec<f32> {
         self.pixels
@@ -109,7 +118,7 @@ impl Slice {
 
     /// The T&T angles of pixel `index` in this slice.
     pub fn tt_at(&self, index: usize) -> Option<TiltTorsion> {
-        self.raster.phi_theta_at(index).map(|(phi, theta)| TiltTorsion::new(phi, theta, self.sigma))
+        self.raster.phi_theta_at(index).map(|(phi, theta)| TiltTorsion::new(phi, theta, self.sigma()))
     }
 
     /// Summary statistics.
@@ -177,17 +186,16 @@ fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
     table
 }
 
-/// Computes the slice of torsion `sigma_deg` (degrees) with `method`, calling `progress(n)` as pixels complete (from any
-/// thread), in the current rayon pool.
+/// Computes the slice of torsion `sigma_deg` (whole degrees) with `method`, calling `progress(n)` as pixels complete
+/// (from any thread), in the current rayon pool.
 pub fn sweep_slice(
     params: &SweepParams,
-    sigma_deg: f64,
+    sigma_deg: i64,
     method: &dyn Maximizer,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Slice {
     let raster = params.raster;
-    let sigma = sigma_deg.to_radians();
-    let shifted_sigma = (sigma - crate::agile_eye::SIGMA0).sin_cos();
+    let shifted_sigma = (torsion(sigma_deg) - crate::agile_eye::SIGMA0).sin_cos();
     let angles = pixel_angles(raster);
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
@@ -210,5 +218,5 @@ pub fn sweep_slice(
             pixel
         })
         .collect();
-    Slice { sigma_deg, sigma, raster, eps: params.eps, pixels }
+    Slice { sigma_deg, raster, eps: params.eps, pixels }
 }

@@ -83,7 +83,9 @@ pub struct ByMeasure<T> {
 /// Everything the summary reports of one slice.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SliceStats {
-    pub sigma_deg: f64,
+    /// The slice's torsion, whole degrees (written as a JSON number with a fraction, `120.0`).
+    #[serde(serialize_with = "as_float")]
+    pub sigma_deg: i64,
     pub alpha_max_deg: Distribution,
     pub beta_max_deg: Distribution,
     /// `None` when no pixel is valid.
@@ -100,6 +102,10 @@ pub struct SliceStats {
     /// Certifying methods only: the relative gaps `(upper - lower) / lower` over the valid pixels.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gap: Option<ByMeasure<Distribution>>,
+}
+
+fn as_float<S: serde::Serializer>(x: &i64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(*x as f64)
 }
 
 impl SliceStats {
