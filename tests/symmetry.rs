@@ -44,3 +44,38 @@ fn the_symmetry_permutes_the_modes_cyclically() {
         assert_eq!(m.rotated().rotated().rotated(), m);
     }
 }
+
+#[test]
+fn the_modes_check_poses_spread_inside_the_disc() {
+    let theta_max = 1.3;
+    let poses = rotacc::sweep::symmetry::poses(theta_max);
+    assert_eq!(poses.len(), 40);
+    assert!(poses.iter().all(|&(_, theta)| theta > 0.0 && theta < theta_max));
+    let mut phis: Vec<f64> = poses.iter().map(|(phi, _)| phi.rem_euclid(std::f64::consts::TAU)).collect();
+    phis.sort_by(f64::total_cmp);
+    assert!(phis.windows(2).all(|w| w[1] - w[0] > 1e-3), "repeated azimuths: {phis:?}");
+}
+
+#[test]
+fn every_working_mode_sweeps_the_main_map() {
+    use rotacc::sweep::{Raster, SweepParams, modes::sweep_modes, sweep_slice, symmetry::poses};
+    let eps = 0.01f64.to_radians();
+    let raster = Raster { pixels: 15, theta_max: 90f64.to_radians() };
+    let params = SweepParams { sigmas_deg: vec![45], raster, eps, mode: WorkingMode::HOME };
+    let main = sweep_slice(&params, 45, &Corners, &|_| {});
+    let m = sweep_modes(&params, &main, &Corners);
+    assert_eq!((m.sigma_deg, m.raster), (45, raster));
+    assert_eq!(m.maps.iter().map(|x| x.mode).collect::<Vec<_>>(), WorkingMode::all());
+    for maps in &m.maps {
+        for (x, y) in
+            maps.alpha_max_deg.iter().zip(main.alpha_max_deg()).chain(maps.beta_max_deg.iter().zip(main.beta_max_deg()))
+        {
+            assert_eq!(x.is_finite(), y.is_finite(), "mode {}", maps.mode);
+        }
+    }
+    assert!(main.alpha_max_deg().iter().filter(|x| x.is_finite()).count() > 100);
+    // The same maps to f32 rounding, and the symmetry check of the slice's own poses.
+    assert!(m.largest_difference < 1e-6, "{:e}", m.largest_difference);
+    assert_eq!(m.symmetry, check(&poses(raster.theta_max), 45f64.to_radians(), eps, WorkingMode::HOME, &Corners));
+    assert!(m.symmetry.poses >= 30 && m.symmetry.turned < 1e-9 && m.symmetry.mirror > 1e-2, "{:?}", m.symmetry);
+}

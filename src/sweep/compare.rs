@@ -67,10 +67,106 @@ pub struct CompareSlice {
     pub pixels: Vec<Option<CompareMax>>,
 }
 
+/// One Euler angle of one convention over a slice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerAngleSummary {
+    /// Largest error over the pixels, radians, in each frame (as [`FRAMES`]).
+    pub max: [f64; 2],
+    /// Largest relative change of a pixel's error between the frames, `|x - y| / max(x, y)`.
+    pub largest_change: f64,
+    /// Pixels whose error changes by more than 10 % between the frames.
+    pub pixels_changing: usize,
+}
+
+/// What the comparison of one slice shows, in numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompareSummary {
+    /// Torsion, whole degrees.
+    pub sigma_deg: i64,
+    /// Pixels compared (valid in the sweep and here).
+    pub pixels: usize,
+    /// `[convention][angle]`, conventions as [`Convention::ALL`].
+    pub euler: [[EulerAngleSummary; 3]; 2],
+    /// Largest relative difference between the error pair computed in either frame, alpha
+    /// and beta alike (rounding: the pair does not depend on the frame).
+    pub pair_change: f64,
+    /// Largest rotation angle, radians.
+    pub rotation_angle_max: f64,
+    /// Mean tilt share over the pixels (0 when there are none).
+    pub mean_tilt_share: f64,
+}
+
 impl CompareSlice {
     /// A map of one quantity, degrees unless `f` says otherwise, NaN where undefined.
     pub fn map(&self, f: impl Fn(&CompareMax) -> f64) -> Vec<f32> {
         self.pixels.iter().map(|p| p.as_ref().map_or(f32::NAN, |m| f(m) as f32)).collect()
+    }
+
+    /// The largest error of Euler angle `angle` (0 to 2) of convention `conv` (index in
+    /// [`Convention::ALL`]) in frame `frame` (index in [`FRAMES`]), degrees.
+    pub fn euler_deg(&self, conv: usize, frame: usize, angle: usize) -> Vec<f32> {
+        self.map(|m| m.euler[conv][frame][angle].to_degrees())
+    }
+
+    /// `|robot frame - T&T frame|` of [`Self::euler_deg`], degrees.
+    pub fn euler_difference_deg(&self, conv: usize, angle: usize) -> Vec<f32> {
+        self.map(|m| (m.euler[conv][0][angle] - m.euler[conv][1][angle]).abs().to_degrees())
+    }
+
+    /// The largest alpha (`k = 0`) or beta (`k = 1`) computed in frame `frame`, degrees.
+    pub fn pair_deg(&self, frame: usize, k: usize) -> Vec<f32> {
+        self.map(|m| m.pair[frame][k].to_degrees())
+    }
+
+    /// `|robot frame - T&T frame|` of [`Self::pair_deg`], degrees.
+    pub fn pair_difference_deg(&self, k: usize) -> Vec<f32> {
+        self.map(|m| (m.pair[0][k] - m.pair[1][k]).abs().to_degrees())
+    }
+
+    /// The largest rotation angle, degrees.
+    pub fn rotation_angle_deg(&self) -> Vec<f32> {
+        self.map(|m| m.rotation_angle.to_degrees())
+    }
+
+    /// The tilt share at the largest rotation angle, 0 to 1.
+    pub fn tilt_share(&self) -> Vec<f32> {
+        self.map(|m| m.tilt_share)
+    }
+
+    /// The slice's figures. Maxima over no pixel are 0.
+    pub fn summary(&self) -> CompareSummary {
+        let valid: Vec<&CompareMax> = self.pixels.iter().flatten().collect();
+        let max_of = |f: &dyn Fn(&CompareMax) -> f64| valid.iter().map(|m| f(m)).fold(0.0, f64::max);
+        let euler = std::array::from_fn(|ci| {
+            std::array::from_fn(|a| {
+                let frames = |m: &CompareMax| (m.euler[ci][0][a], m.euler[ci][1][a]);
+                EulerAngleSummary {
+                    max: std::array::from_fn(|fi| max_of(&|m| m.euler[ci][fi][a])),
+                    largest_change: max_of(&|m| {
+                        let (x, y) = frames(m);
+                        (x - y).abs() / x.max(y)
+                    }),
+                    pixels_changing: valid
+                        .iter()
+                        .filter(|m| {
+                            let (x, y) = frames(m);
+                            (x - y).abs() > 0.1 * x.max(y)
+                        })
+                        .count(),
+                }
+            })
+        });
+        let pair_change = max_of(&|m| {
+            (0..2).map(|k| (m.pair[0][k] - m.pair[1][k]).abs() / m.pair[0][k].max(m.pair[1][k])).fold(0.0, f64::max)
+        });
+        CompareSummary {
+            sigma_deg: self.sigma_deg,
+            pixels: valid.len(),
+            euler,
+            pair_change,
+            rotation_angle_max: max_of(&|m| m.rotation_angle),
+            mean_tilt_share: valid.iter().map(|m| m.tilt_share).sum::<f64>() / valid.len().max(1) as f64,
+        }
     }
 }
 

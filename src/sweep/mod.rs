@@ -8,9 +8,11 @@
 pub mod certified;
 pub mod compare;
 pub mod method;
+pub mod modes;
 pub mod raster;
 pub mod stats;
 pub mod symmetry;
+pub mod worst_pose;
 
 pub use certified::Certified;
 pub use method::{BoxLocation, Corners, Extremum, Grid, Maximizer, Nominal, PixelMax};

@@ -35,6 +35,13 @@ pub struct SymmetryCheck {
     pub poses: usize,
 }
 
+/// The 40 `(phi, theta)` points at which `--mode all` checks the symmetries of a slice of the
+/// disc `theta <= theta_max`: azimuths `0.37 + 0.71 k` rad, which wrap around the circle
+/// without repeating, and tilts from 5 % to 94.7 % of `theta_max` (`k = 0..40`).
+pub fn poses(theta_max: f64) -> Vec<(f64, f64)> {
+    (0..40).map(|k| (0.37 + 0.71 * k as f64, theta_max * (0.05 + 0.023 * k as f64))).collect()
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
 }
