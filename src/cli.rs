@@ -4,8 +4,10 @@
 //! and exit status 2 before anything is computed or written.
 
 use crate::agile_eye::WorkingMode;
+use clap::error::ErrorKind;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// Rotational accuracy of the Agile Eye: maps of the maximal tilt (alpha) and torsion
 /// (beta) errors of its camera axis, after Briot & Bonev, written as a Rerun recording.
@@ -18,6 +20,24 @@ pub struct Cli {
     pub command: Option<Command>,
     #[command(flatten)]
     pub sweep: SweepArgs,
+}
+
+impl Cli {
+    /// The command line of this process; or, when it asks for help or the version, that
+    /// printed and exit status 0, and when it is wrong, one line on stderr and status 2.
+    pub fn parse_or_exit() -> Result<Self, ExitCode> {
+        Cli::try_parse().map_err(|e| {
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One line: clap's first, without its usage and tip paragraphs.
+            let text = e.render().to_string();
+            let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+            eprintln!("rotacc: {}", line.trim_start_matches("error: "));
+            ExitCode::from(2)
+        })
+    }
 }
 
 #[derive(Debug, Subcommand)]

@@ -3,7 +3,7 @@
 //! and alpha + beta.
 
 use rotacc::agile_eye::WorkingMode;
-use rotacc::sweep::compare::compare_slice;
+use rotacc::sweep::compare::{CompareMax, CompareSlice, compare_slice};
 use rotacc::sweep::{Corners, Pixel, Raster, SweepParams, sweep_slice};
 
 fn params() -> SweepParams {
@@ -71,19 +71,74 @@ fn single_angle_lies_between_the_larger_of_the_pair_and_their_sum() {
 }
 
 #[test]
-fn the_compare_note_states_this_sweeps_numbers() {
+fn the_compare_summary_holds_the_slices_figures() {
     let p = params();
     let sweep = sweep_slice(&p, 0, &Corners, &|_| {});
-    let md = rotacc::record::compare_markdown(&compare_slice(&p, 0, &sweep.pixels));
-    if std::env::var("SHOW_NOTE").is_ok() {
-        let mut big = p.clone();
-        big.raster.pixels = 181;
-        for s in [0, 30, 60, 90, 120] {
-            let sw = sweep_slice(&big, s, &Corners, &|_| {});
-            println!("{}", rotacc::record::compare_markdown(&compare_slice(&big, s, &sw.pixels)));
+    let cmp = compare_slice(&p, 0, &sweep.pixels);
+    let s = cmp.summary();
+    let valid: Vec<&CompareMax> = cmp.pixels.iter().flatten().collect();
+    assert_eq!((s.sigma_deg, s.pixels), (0, valid.len()));
+    assert!(s.pixels > 500, "{} pixels", s.pixels);
+    for (ci, angles) in s.euler.iter().enumerate() {
+        for (a, e) in angles.iter().enumerate() {
+            for f in 0..2 {
+                // A maximum is some pixel's value, and no pixel's is above it.
+                assert!(valid.iter().any(|m| m.euler[ci][f][a] == e.max[f]), "euler {ci} {f} {a}");
+                assert!(valid.iter().all(|m| m.euler[ci][f][a] <= e.max[f]), "euler {ci} {f} {a}");
+            }
+            assert!(e.pixels_changing <= s.pixels);
+            assert_eq!(e.pixels_changing > 0, e.largest_change > 0.1, "euler {ci} {a}: {e:?}");
         }
     }
-    assert!(md.contains("σ = 0°") && md.contains("ZYX angle 1") && md.contains("ZYZ angle 3"));
+    // The paper's point: Euler-angle errors change with the frame at many pixels, the pair
+    // only by rounding.
+    assert!(s.euler.iter().flatten().any(|e| e.pixels_changing > s.pixels / 10), "{:?}", s.euler);
+    assert!(s.pair_change < 1e-12, "{:e}", s.pair_change);
+    assert!(valid.iter().any(|m| m.rotation_angle == s.rotation_angle_max));
+    assert!(valid.iter().all(|m| m.rotation_angle <= s.rotation_angle_max));
+    let (lo, hi) = valid.iter().fold((1f64, 0f64), |(lo, hi), m| (lo.min(m.tilt_share), hi.max(m.tilt_share)));
+    assert!(lo <= s.mean_tilt_share && s.mean_tilt_share <= hi && lo < hi, "{lo} {} {hi}", s.mean_tilt_share);
+}
+
+#[test]
+fn the_compare_summary_of_no_pixel_is_zero() {
+    let raster = Raster { pixels: 3, theta_max: 1.0 };
+    let s = CompareSlice { sigma_deg: -30, raster, pixels: vec![None; 9] }.summary();
+    assert_eq!((s.sigma_deg, s.pixels), (-30, 0));
+    assert_eq!((s.pair_change, s.rotation_angle_max, s.mean_tilt_share), (0.0, 0.0, 0.0));
+    assert!(s.euler.iter().flatten().all(|e| e.max == [0.0; 2] && e.largest_change == 0.0 && e.pixels_changing == 0));
+}
+
+#[test]
+fn the_compare_note_states_the_summarys_numbers() {
+    let p = params();
+    let sweep = sweep_slice(&p, 30, &Corners, &|_| {});
+    let s = compare_slice(&p, 30, &sweep.pixels).summary();
+    let md = rotacc::record::compare_markdown(&s);
+    let zyz3 = &s.euler[1][2];
+    for figure in [
+        "σ = 30°".to_owned(),
+        format!(
+            "| ZYX angle 1 | {:.4} | {:.4} |",
+            s.euler[0][0].max[0].to_degrees(),
+            s.euler[0][0].max[1].to_degrees()
+        ),
+        format!(
+            "| ZYZ angle 3 | {:.4} | {:.4} | {:.0} % | {} |",
+            zyz3.max[0].to_degrees(),
+            zyz3.max[1].to_degrees(),
+            100.0 * zyz3.largest_change,
+            zyz3.pixels_changing
+        ),
+        format!("{:.1e} over {} pixels", s.pair_change, s.pixels),
+        format!(
+            "reaches {:.4}° at most; on average {:.0} %",
+            s.rotation_angle_max.to_degrees(),
+            100.0 * s.mean_tilt_share
+        ),
+    ] {
+        assert!(md.contains(&figure), "{figure:?} not in the note:\n{md}");
+    }
 }
 
 #[test]

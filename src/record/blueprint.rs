@@ -1,0 +1,168 @@
+//! The blueprint: how the viewer lays out the recording's views.
+
+use super::TIMELINE;
+use super::maps::mode_path;
+use crate::agile_eye::WorkingMode;
+use crate::euler::Convention;
+use rerun::blueprint::{
+    Blueprint, ContainerLike, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel,
+    TimeSeriesView, Vertical,
+};
+
+/// What the recording holds beyond the main maps, and so which tabs the layout has.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Contents {
+    /// The gap maps of a certifying method.
+    pub gaps: bool,
+    /// The comparison (`--compare`).
+    pub compare: bool,
+    /// One map set per working mode (`--mode all`).
+    pub modes: bool,
+}
+
+fn map_view(name: &str, map: &str) -> Spatial2DView {
+    overlay_view(name, &format!("/maps/{map}"), true)
+}
+
+/// A 2D view of one map with the polar frame, the mask and the singularities over it, and
+/// the colour legend where the map uses the shared degree scale.
+fn overlay_view(name: &str, entity: &str, legend: bool) -> Spatial2DView {
+    let mut contents = vec![
+        format!("+ {entity}"),
+        "+ /maps/mask".to_owned(),
+        "+ /polar/**".to_owned(),
+        "+ /singularities/slice/**".to_owned(),
+    ];
+    if legend {
+        contents.push("+ /legend/**".to_owned());
+    }
+    Spatial2DView::new(name).with_origin("/").with_contents(contents)
+}
+
+/// One tab with the alpha and beta maps of the eight working modes, and the note.
+fn modes_tab() -> ContainerLike {
+    let mut views: Vec<ContainerLike> = Vec::new();
+    for (m, greek) in [("alpha_max_deg", "α"), ("beta_max_deg", "β")] {
+        for mode in WorkingMode::all() {
+            views
+                .push(overlay_view(&format!("{greek} max, mode {mode}"), &mode_path(mode, m).to_string(), true).into());
+        }
+    }
+    views.push(TextDocumentView::new("What the working modes show").with_origin("/modes/notes").into());
+    rerun::blueprint::Grid::new(views).with_grid_columns(4).with_name("Working modes").into()
+}
+
+/// The comparison's tabs: one grid per Euler convention (angles by row; robot frame, T&T
+/// frame and their difference by column), and one for the pair and the single angle.
+fn compare_tabs() -> Vec<ContainerLike> {
+    let mut tabs: Vec<ContainerLike> = Vec::new();
+    for conv in Convention::ALL {
+        let mut views: Vec<ContainerLike> = Vec::new();
+        for a in 1..=3 {
+            for (frame, label) in
+                [("robot_base", "robot base frame"), ("tt_base", "T&T base frame"), ("difference", "|difference|")]
+            {
+                let path = format!("/compare/euler_{}/{frame}/angle{a}_deg", conv.name());
+                views.push(
+                    overlay_view(&format!("{} angle {a} error, {label}", conv.name().to_uppercase()), &path, true)
+                        .into(),
+                );
+            }
+        }
+        tabs.push(
+            rerun::blueprint::Grid::new(views)
+                .with_grid_columns(3)
+                .with_name(format!("{} Euler errors in two frames", conv.name().to_uppercase()))
+                .into(),
+        );
+    }
+    let mut views: Vec<ContainerLike> = Vec::new();
+    for (m, greek) in [("alpha", "α"), ("beta", "β")] {
+        views.push(map_view(&format!("{greek} max, robot base frame"), &format!("{m}_max_deg")).into());
+        views.push(
+            overlay_view(&format!("{greek} max, T&T base frame"), &format!("/compare/pair/tt_base/{m}_max_deg"), true)
+                .into(),
+        );
+        views.push(
+            overlay_view(&format!("{greek} |difference| (zero)"), &format!("/compare/pair/difference/{m}_deg"), true)
+                .into(),
+        );
+    }
+    views.push(overlay_view("single rotation angle max (deg)", "/compare/rotation_angle_max_deg", true).into());
+    views.push(overlay_view("tilt share α²/(α²+β²) (0 to 1)", "/compare/tilt_share", false).into());
+    views.push(TextDocumentView::new("What the comparison shows").with_origin("/compare/notes").into());
+    tabs.push(
+        rerun::blueprint::Grid::new(views).with_grid_columns(3).with_name("Error pair vs frames, single angle").into(),
+    );
+    tabs
+}
+
+/// One map's tabs: its value, amplification and argmax (and certified gap) views.
+fn map_tabs(m: &str, greek: &str, with_gaps: bool) -> Tabs {
+    let argmax_view = Spatial2DView::new(format!("{greek} argmax in the box")).with_origin("/").with_contents([
+        format!("+ /maps/argmax/{m}"),
+        "+ /polar/**".to_owned(),
+        "+ /singularities/slice/**".to_owned(),
+    ]);
+    let mut views = vec![
+        map_view(&format!("{greek} max (deg)"), &format!("{m}_max_deg")).into(),
+        map_view(&format!("{greek} amplification ({greek} max / ε)"), &format!("{m}_amplification")).into(),
+        argmax_view.into(),
+    ];
+    if with_gaps {
+        views.push(map_view(&format!("{greek} certified gap (upper − lower) / lower"), &format!("{m}_gap")).into());
+    }
+    Tabs::new(views)
+}
+
+/// The column beside the maps: the robot, the T&T singularity space, the statistics, the notes.
+fn side_column() -> Vertical {
+    let robot = Tabs::new([
+        Spatial3DView::new("Agile Eye at the slice's worst α").with_origin("/robot").into(),
+        Spatial3DView::new("Agile Eye at home").with_origin("/home").into(),
+    ]);
+    Vertical::new([
+        robot.into(),
+        Spatial3DView::new("Singularities in T&T space (θcosφ, θsinφ, σ) deg")
+            .with_origin("/singularities/tt_space")
+            .into(),
+        Tabs::new([
+            TimeSeriesView::new("Errors over σ (deg)")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/alpha_max_deg/**", "+ /stats/beta_max_deg/**"])
+                .into(),
+            TimeSeriesView::new("Pixel counts over σ")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/singular_pixels", "+ /stats/uncertified_pixels"])
+                .into(),
+        ])
+        .into(),
+        Tabs::new([
+            TextDocumentView::new("This slice").with_origin("/notes/slice").into(),
+            TextDocumentView::new("About").with_origin("/notes/about").into(),
+        ])
+        .into(),
+    ])
+}
+
+/// The layout: alpha and beta maps (with tabs for amplification and argmax), the robot,
+/// the T&T singularity space, the statistics and the notes; the comparison and the working
+/// modes in tabs of their own.
+pub fn blueprint(contents: &Contents) -> Blueprint {
+    let (alpha, beta) = (map_tabs("alpha", "α", contents.gaps), map_tabs("beta", "β", contents.gaps));
+    let main =
+        Horizontal::new([alpha.into(), beta.into(), side_column().into()]).with_column_shares([1.0f32, 1.0, 0.8]);
+    let root: ContainerLike = if contents.compare || contents.modes {
+        let mut tabs = vec![main.with_name("Accuracy maps").into()];
+        if contents.compare {
+            tabs.extend(compare_tabs());
+        }
+        if contents.modes {
+            tabs.push(modes_tab());
+        }
+        Tabs::new(tabs).into()
+    } else {
+        main.into()
+    };
+    Blueprint::new(root).with_auto_views(false).with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+}

@@ -1,0 +1,25 @@
+//! The recording's properties: the parameters as stated.
+
+use super::{At, RecordError, Recording};
+use crate::options::Parameters;
+use rerun::EntityPath;
+
+/// The parameters as the recording's properties, `__properties/parameters`.
+pub(super) fn log_properties(rec: &Recording, p: &Parameters) -> Result<(), RecordError> {
+    let mut values = rerun::AnyValues::default()
+        .with_component::<rerun::components::Text>("sigma_deg", [format!("{:?}", p.sigma_deg)])
+        .with_component::<rerun::components::Scalar>("theta_max_deg", [p.theta_max_deg])
+        .with_component::<rerun::components::Scalar>("pixels", [p.pixels as f64])
+        .with_component::<rerun::components::Scalar>("eps_deg", [p.eps_deg])
+        .with_component::<rerun::components::Text>("method", [p.method])
+        .with_component::<rerun::components::Text>("mode", [p.mode.clone()]);
+    if let Some(n) = p.samples {
+        values = values.with_component::<rerun::components::Scalar>("samples", [n as f64]);
+    }
+    if let (Some(tol), Some(budget)) = (p.tol, p.budget) {
+        values = values
+            .with_component::<rerun::components::Scalar>("tol", [tol])
+            .with_component::<rerun::components::Scalar>("budget", [budget as f64]);
+    }
+    rec.log(EntityPath::properties().join(&EntityPath::from("parameters")), At::Static, &values)
+}

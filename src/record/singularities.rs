@@ -1,0 +1,71 @@
+//! The singularities: where each slice meets them over its maps, and the six curves in T&T
+//! space.
+
+use super::{At, RecordError, Recording, colors, geometry};
+use crate::agile_eye::singularity::Branch;
+use crate::sweep::Slice;
+
+/// `singularities/tt_space/curves`: the six curves, C+ red and C− yellow.
+pub(super) fn log_tt_space_curves(rec: &Recording) -> Result<(), RecordError> {
+    let curves = geometry::tt_space_curves();
+    rec.log(
+        "singularities/tt_space/curves",
+        At::Static,
+        &rerun::LineStrips3D::new(curves.iter().map(|(_, s)| s.clone()))
+            .with_labels(curves.iter().map(|(c, _)| c.name()))
+            .with_colors(
+                curves.iter().map(|(c, _)| if c.branch == Branch::Plus { colors::SINGULAR } else { [255, 200, 60] }),
+            )
+            .with_radii([rerun::Radius::new_ui_points(1.5)]),
+    )
+}
+
+/// Everything of one slice: its crossings, the curves lying in it, its rim in T&T space.
+pub(super) fn log_slice(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
+    log_slice_points(rec, at, slice)?;
+    log_slice_curves(rec, at, slice)?;
+    log_tt_space_slice(rec, at, slice)
+}
+
+/// `singularities/slice/points`: a labelled cross where the slice meets C1+, C2+, C3+.
+fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
+    let raster = &slice.raster;
+    let crosses = geometry::slice_crosses(raster, slice.sigma());
+    let size = raster.pixels as f32 / 45.0;
+    let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
+    let labels: Vec<String> = crosses.iter().flat_map(|(c, _)| [c.name(), String::new()]).collect();
+    rec.log(
+        "singularities/slice/points",
+        at,
+        &rerun::LineStrips2D::new(strips)
+            .with_labels(labels)
+            .with_colors([colors::SINGULAR])
+            .with_radii([rerun::Radius::new_ui_points(1.5)])
+            .with_draw_order(60.0),
+    )
+}
+
+/// `singularities/slice/curves`: the curves lying whole in the slice, dashed.
+fn log_slice_curves(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
+    let curves = geometry::slice_curves(&slice.raster, slice.sigma(), 6);
+    let dashes: Vec<geometry::Strip2> = curves.into_iter().flat_map(|(_, d)| d).collect();
+    rec.log(
+        "singularities/slice/curves",
+        at,
+        &rerun::LineStrips2D::new(dashes)
+            .with_colors([colors::SINGULAR])
+            .with_radii([rerun::Radius::new_ui_points(1.5)])
+            .with_draw_order(59.0),
+    )
+}
+
+/// `singularities/tt_space/slice`: the slice's rim in T&T space.
+fn log_tt_space_slice(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
+    rec.log(
+        "singularities/tt_space/slice",
+        at,
+        &rerun::LineStrips3D::new([geometry::tt_space_slice_ring(slice.raster.theta_max, slice.sigma())])
+            .with_colors([[255u8, 255, 255]])
+            .with_radii([rerun::Radius::new_ui_points(1.0)]),
+    )
+}

@@ -1,0 +1,43 @@
+//! The statistics over sigma: `stats/*` series.
+
+use super::{At, RecordError, Recording};
+use crate::sweep::SliceStats;
+
+/// Each series' path and name.
+const SERIES: [(&str, &str); 6] = [
+    ("stats/alpha_max_deg/max", "max α_max (deg)"),
+    ("stats/alpha_max_deg/mean", "mean α_max (deg)"),
+    ("stats/beta_max_deg/max", "max β_max (deg)"),
+    ("stats/beta_max_deg/mean", "mean β_max (deg)"),
+    ("stats/singular_pixels", "singular pixels"),
+    ("stats/uncertified_pixels", "uncertified pixels"),
+];
+
+/// The series' names, static; `stats/uncertified_pixels` only for a certifying method.
+pub(super) fn log_series_names(rec: &Recording, certified: bool) -> Result<(), RecordError> {
+    for (path, name) in SERIES {
+        if path == "stats/uncertified_pixels" && !certified {
+            continue;
+        }
+        rec.log(path, At::Static, &rerun::SeriesLines::new().with_names([name]))?;
+    }
+    Ok(())
+}
+
+/// One slice's values of the series; undefined ones (NaN) are left out.
+pub(super) fn log_stats(rec: &Recording, at: At, stats: &SliceStats) -> Result<(), RecordError> {
+    let values = [
+        stats.alpha_max_deg.max,
+        stats.alpha_max_deg.mean,
+        stats.beta_max_deg.max,
+        stats.beta_max_deg.mean,
+        stats.pixels.singular as f64,
+        stats.uncertified.map_or(f64::NAN, |u| u as f64),
+    ];
+    for ((path, _), v) in SERIES.into_iter().zip(values) {
+        if v.is_finite() {
+            rec.log(path, at, &rerun::Scalars::single(v))?;
+        }
+    }
+    Ok(())
+}
