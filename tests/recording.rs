@@ -13,10 +13,6 @@ use std::path::Path;
 /// The paper's grid (N = 3), unless a test names another method.
 const ARGS: [&str; 8] = ["--sigma", "0,120", "--pixels", "31", "--samples", "3", "--eps", "0.02"];
 
-fn record(path: &Path) {
-    record_with(path, &[]);
-}
-
 fn record_with(path: &Path, extra: &[&str]) {
     let method: &[&str] = if extra.contains(&"--method") { &[] } else { &["--method", "grid"] };
     Command::cargo_bin("rotacc")
@@ -174,29 +170,41 @@ fn map_values_equal_the_engine_output() {
     }
 }
 
-#[test]
-fn equal_parameters_give_equal_recordings() {
+/// Records `extra` `runs` times and checks that the decoded chunk sequences are equal in
+/// order, as `rerun rrd compare` without `--unordered` reads them: entity, static or not,
+/// timelines and components, chunk by chunk (ids aside).
+fn assert_equal_in_order(extra: &[&str], runs: usize) {
     let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("a.rrd"), dir.path().join("b.rrd"));
-    record(&a);
-    record(&b);
-    // Chunks of different entities may be flushed in any order: compare them sorted.
-    let key = |c: &Chunk| {
-        let t = c.timelines().values().next().map(|t| t.times_raw().to_vec()).unwrap_or_default();
-        (c.entity_path().to_string(), c.is_static(), t)
+    let record = |k: usize| {
+        let path = dir.path().join(format!("r{k}.rrd"));
+        Command::cargo_bin("rotacc").unwrap().args(extra).args(["-q", "-o", path.to_str().unwrap()]).assert().success();
+        decode(&path).0
     };
-    let (mut ca, _) = decode(&a);
-    let (mut cb, _) = decode(&b);
-    ca.sort_by_key(key);
-    cb.sort_by_key(key);
-    assert_eq!(ca.len(), cb.len());
-    for (x, y) in ca.iter().zip(&cb) {
-        assert_eq!(x.entity_path(), y.entity_path());
-        assert_eq!(x.timelines(), y.timelines());
-        assert_eq!(x.components(), y.components(), "{}", x.entity_path());
-    }
+    let first = record(0);
+    assert!(first.len() > 50, "{} chunks", first.len());
     // No wall-clock timeline anywhere.
-    assert!(ca.iter().all(|c| c.timelines().keys().all(|t| t.as_str() == "sigma_deg")));
+    assert!(first.iter().all(|c| c.timelines().keys().all(|t| t.as_str() == "sigma_deg")));
+    for k in 1..runs {
+        let other = record(k);
+        assert_eq!(first.len(), other.len(), "run {k} of {extra:?}: chunk count");
+        for (n, (x, y)) in first.iter().zip(&other).enumerate() {
+            let at = format!("run {k} of {extra:?}, chunk {n}: {} vs {}", x.entity_path(), y.entity_path());
+            assert_eq!(x.entity_path(), y.entity_path(), "{at}");
+            assert_eq!(x.is_static(), y.is_static(), "{at}");
+            assert_eq!(x.timelines(), y.timelines(), "{at}");
+            assert_eq!(x.components(), y.components(), "{at}");
+        }
+    }
+}
+
+// Left to Rerun's batcher, an entity's static and temporal rows of one flush come out in an
+// order drawn per process, either way half the time: six runs alike by chance have odds of
+// 1 in 32.
+#[test]
+fn equal_parameters_give_equal_recordings_in_order() {
+    assert_equal_in_order(&["--pixels", "31"], 6);
+    assert_equal_in_order(&[&ARGS[..], &["--method", "grid"]].concat(), 3);
+    assert_equal_in_order(&["--pixels", "21", "--sigma", "0,120", "--compare", "--mode", "all"], 3);
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! Logging a sweep into a Rerun recording: every Rerun call of the crate is here, from
 //! opening the sinks to closing the file. Computation stays in [`crate::sweep`] and
 //! [`geometry`]; this module only turns results into archetypes, one function per thing
-//! logged.
+//! logged. Each log call is sent as its own chunk, in call order (see [`Recording`]), so
+//! equal runs write equal chunk sequences.
 //!
 //! The entity paths are an interface (documented in the README):
 //!

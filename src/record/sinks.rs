@@ -2,8 +2,9 @@
 //! reaches them: see [`Recording::log`].
 
 use super::{APP_ID, TIMELINE, blueprint};
+use rerun::log::{Chunk, ChunkError, RowId};
 use rerun::sink::{FileSink, FileSinkError, GrpcSink, LogSink, SinkFlushError};
-use rerun::{AsComponents, EntityPath, RecordingStream, RecordingStreamError};
+use rerun::{AsComponents, EntityPath, RecordingStream, RecordingStreamError, TimeCell, TimePoint};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -22,8 +23,8 @@ pub enum RecordError {
     ViewerUrl { url: String, source: rerun::external::re_uri::Error },
     #[error("cannot open the recording")]
     Open(#[source] RecordingStreamError),
-    #[error(transparent)]
-    Log(RecordingStreamError),
+    #[error("cannot log {path}")]
+    Log { path: EntityPath, source: ChunkError },
     #[error("cannot write the recording")]
     Write(#[source] SinkFlushError),
 }
@@ -82,24 +83,30 @@ impl Recording {
         }
         let stream = rerun::RecordingStreamBuilder::new(APP_ID)
             .recording_id(id)
-            .batcher_config(rerun::log::ChunkBatcherConfig::NEVER)
             .with_blueprint(blueprint::blueprint(contents))
             .set_sinks(out)
             .map_err(RecordError::Open)?;
-        stream.set_log_time_enabled(false);
         Ok(Some(Recording { stream }))
     }
 
-    /// Logs `value` at `path`, `at` the given time.
+    /// Logs `value` at `path`, `at` the given time: built here into a chunk of one row and
+    /// sent with `send_chunk`, which bypasses Rerun's batcher, so the sinks receive the chunks
+    /// in call order. Rows left to the batcher would be grouped per entity on a flush and
+    /// split by timeline set in a map keyed by a hash seeded at random per process: an
+    /// entity's static and temporal rows of one flush would come out in either order from
+    /// run to run.
     pub(super) fn log(&self, path: impl Into<EntityPath>, at: At, value: &dyn AsComponents) -> Result<(), RecordError> {
-        match at {
-            At::Static => self.stream.log_static(path, value),
-            At::Slice(sigma_deg) => {
-                self.stream.set_time_sequence(TIMELINE, sigma_deg);
-                self.stream.log(path, value)
-            }
-        }
-        .map_err(RecordError::Log)
+        let path = path.into();
+        let time = match at {
+            At::Static => TimePoint::default(),
+            At::Slice(sigma_deg) => TimePoint::from([(TIMELINE, TimeCell::from_sequence(sigma_deg))]),
+        };
+        let chunk = Chunk::builder(path.clone())
+            .with_archetype(RowId::new(), time, value)
+            .build()
+            .map_err(|source| RecordError::Log { path, source })?;
+        self.stream.send_chunk(chunk);
+        Ok(())
     }
 
     /// Waits until everything logged so far has reached the sinks.
