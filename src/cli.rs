@@ -82,9 +82,9 @@ pub struct SweepArgs {
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
     #[arg(long, default_value_t = 1e-4, value_parser = parse_tol)]
     pub tol: f64,
-    /// Regions `certified` may analyse per pixel and measure before giving up (the pixel is
-    /// then reported uncertified); a search whose bound is still 3x its attained value after
-    /// a sixteenth of them gives up then. More certifies more pixels next to singularities.
+    /// Upper limit on the work `certified` spends per pixel and measure (regions of the
+    /// joint-error box analysed). More certifies more pixels next to singularities, and takes
+    /// longer; pixels it does not close within --tol are reported uncertified.
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
