@@ -60,6 +60,7 @@ mod vertices;
 use super::pixel::Sampler;
 use crate::sweep::method::PixelMax;
 use expansion::Expansion;
+use vertices::AtVertex;
 
 /// The largest rotation `|omega|` over the box the model is used for, and the bounds of the
 /// exponential's series it needs there: `sum_{k >= n} W^k / k! <= EXP_n W^n` for `W <= W_MAX`
@@ -101,7 +102,7 @@ pub(super) fn settle(px: &Sampler) -> Option<PixelMax> {
 
 /// The twist's and the tilt's maxima with their vertices, from the model with the residual
 /// bounded leg by leg where `refined`.
-fn maxima(px: &Sampler, refined: bool) -> Option<((f64, [f64; 3]), (f64, [f64; 3]))> {
+fn maxima(px: &Sampler, refined: bool) -> Option<(AtVertex, AtVertex)> {
     // Borrowed where it is built: the model is a few hundred bytes, not worth a move.
     let Some(model) = &Expansion::new(px.n, refined) else { return None };
     Some((vertices::twist_max(px, model)?, vertices::tilt_max(px, model)?))

@@ -13,8 +13,11 @@ use crate::sweep::joint_box::{VERTEX_SIGNS, vertex};
 /// pixel.
 const MAX_ARC_SINE: f64 = 0.5;
 
+/// A maximum and the vertex of the box where it is attained.
+pub(super) type AtVertex = (f64, [f64; 3]);
+
 /// The largest `beta = |tau|` and its vertex, where the twist is monotone along every axis.
-pub(super) fn twist_max(px: &Sampler, model: &Expansion) -> Option<(f64, [f64; 3])> {
+pub(super) fn twist_max(px: &Sampler, model: &Expansion) -> Option<AtVertex> {
     let eps = px.eps();
     let rows = row_sums(&model.h);
     let monotone = |k: usize| model.g[k].abs() > (2.0 * eps * rows[k] + model.b.tau_slope[k]) * (1.0 + MARGIN);
@@ -39,7 +42,7 @@ pub(super) fn twist_max(px: &Sampler, model: &Expansion) -> Option<(f64, [f64; 3
 }
 
 /// The largest alpha and its vertex, where the tilt's maximum is proven at one.
-pub(super) fn tilt_max(px: &Sampler, model: &Expansion) -> Option<(f64, [f64; 3])> {
+pub(super) fn tilt_max(px: &Sampler, model: &Expansion) -> Option<AtVertex> {
     let eps = px.eps();
     let (r1, r2) = (row_sums(&model.x1), row_sums(&model.x2));
     // |n . d(x - m delta)/d delta_j| <= slack[j] for every unit n; |x - m delta| <= spread.
