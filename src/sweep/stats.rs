@@ -74,7 +74,7 @@ impl LocationCounts {
 }
 
 /// `{"alpha": ..., "beta": ...}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ByMeasure<T> {
     pub alpha: T,
     pub beta: T,
@@ -108,45 +108,58 @@ fn as_float<S: serde::Serializer>(x: &i64, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_f64(*x as f64)
 }
 
+/// The running counts and values of a slice's pixels, in index order.
+#[derive(Default)]
+struct Tally {
+    counts: PixelCounts,
+    argmax: ByMeasure<LocationCounts>,
+    alphas_deg: Vec<f64>,
+    betas_deg: Vec<f64>,
+    worst: ByMeasure<Option<(usize, Extremum)>>,
+    evaluations: u64,
+    /// `Some` once a certifying method's pixel is seen.
+    uncertified: Option<usize>,
+    gaps: ByMeasure<Vec<f64>>,
+}
+
+impl Tally {
+    fn add(&mut self, index: usize, p: &Pixel) {
+        let m = match p {
+            Pixel::Outside => return self.counts.outside += 1,
+            Pixel::Singular => return self.counts.singular += 1,
+            Pixel::Valid(m) => m,
+        };
+        self.counts.valid += 1;
+        self.evaluations += m.evaluations;
+        if let Some(certified) = m.certified {
+            *self.uncertified.get_or_insert(0) += usize::from(!certified);
+            self.gaps.alpha.extend(m.alpha.relative_gap());
+            self.gaps.beta.extend(m.beta.relative_gap());
+        }
+        // Where a certifying method could not certify a pixel, where its maximum lies is not
+        // known: such pixels are left out of the location counts.
+        if m.certified != Some(false) {
+            self.argmax.alpha.add(m.alpha.location);
+            self.argmax.beta.add(m.beta.location);
+        }
+        self.alphas_deg.push(m.alpha.value.to_degrees());
+        self.betas_deg.push(m.beta.value.to_degrees());
+        let keep = |w: &mut Option<(usize, Extremum)>, e: &Extremum| {
+            if w.is_none_or(|(_, b)| e.value > b.value) {
+                *w = Some((index, *e));
+            }
+        };
+        keep(&mut self.worst.alpha, &m.alpha);
+        keep(&mut self.worst.beta, &m.beta);
+    }
+}
+
 impl SliceStats {
     /// Of a computed slice.
     pub fn of(slice: &Slice) -> Self {
-        let mut counts = PixelCounts::default();
-        let mut argmax = ByMeasure { alpha: LocationCounts::default(), beta: LocationCounts::default() };
-        let (mut alphas, mut betas) = (Vec::new(), Vec::new());
-        let mut worst: ByMeasure<Option<(usize, Extremum)>> = ByMeasure { alpha: None, beta: None };
-        let mut evaluations = 0;
-        let mut uncertified: Option<usize> = None;
-        let (mut gaps_a, mut gaps_b) = (Vec::new(), Vec::new());
+        let mut t = Tally::default();
         for (index, p) in slice.pixels.iter().enumerate() {
-            match p {
-                Pixel::Outside => counts.outside += 1,
-                Pixel::Singular => counts.singular += 1,
-                Pixel::Valid(m) => {
-                    counts.valid += 1;
-                    evaluations += m.evaluations;
-                    if let Some(certified) = m.certified {
-                        *uncertified.get_or_insert(0) += usize::from(!certified);
-                        gaps_a.extend(m.alpha.relative_gap());
-                        gaps_b.extend(m.beta.relative_gap());
-                    }
-                    // Where a certifying method could not certify a pixel, where its maximum
-                    // lies is not known: such pixels are left out of the location counts.
-                    if m.certified != Some(false) {
-                        argmax.alpha.add(m.alpha.location);
-                        argmax.beta.add(m.beta.location);
-                    }
-                    alphas.push(m.alpha.value.to_degrees());
-                    betas.push(m.beta.value.to_degrees());
-                    let keep = |w: &mut Option<(usize, Extremum)>, e: &Extremum| {
-                        if w.is_none_or(|(_, b)| e.value > b.value) {
-                            *w = Some((index, *e));
-                        }
-                    };
-                    keep(&mut worst.alpha, &m.alpha);
-                    keep(&mut worst.beta, &m.beta);
-                }
-            }
+            t.add(index, p);
         }
         let describe = |w: Option<(usize, Extremum)>| {
             w.map(|(pixel, e)| Worst {
@@ -157,18 +170,21 @@ impl SliceStats {
                 location: e.location.name(),
             })
         };
+        let gaps = &mut t.gaps;
         SliceStats {
             sigma_deg: slice.sigma_deg,
-            alpha_max_deg: Distribution::of(&mut alphas),
-            beta_max_deg: Distribution::of(&mut betas),
-            worst_alpha: describe(worst.alpha),
-            worst_beta: describe(worst.beta),
-            pixels: counts,
-            argmax,
-            evaluations,
-            gap: uncertified
-                .map(|_| ByMeasure { alpha: Distribution::of(&mut gaps_a), beta: Distribution::of(&mut gaps_b) }),
-            uncertified,
+            alpha_max_deg: Distribution::of(&mut t.alphas_deg),
+            beta_max_deg: Distribution::of(&mut t.betas_deg),
+            worst_alpha: describe(t.worst.alpha),
+            worst_beta: describe(t.worst.beta),
+            pixels: t.counts,
+            argmax: t.argmax,
+            evaluations: t.evaluations,
+            gap: t.uncertified.map(|_| ByMeasure {
+                alpha: Distribution::of(&mut gaps.alpha),
+                beta: Distribution::of(&mut gaps.beta),
+            }),
+            uncertified: t.uncertified,
         }
     }
 }
