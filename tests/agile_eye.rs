@@ -155,20 +155,34 @@ fn jacobian_matches_finite_differences() {
 
 #[test]
 fn claim_5_points_of_the_six_curves_are_singular() {
+    use rotacc::agile_eye::{base_axis, joint_from_intermediate_axis, platform_axes};
+    let mut checked = 0;
     for curve in SingularityCurve::all() {
+        let i = curve.leg;
+        let side = if curve.branch == Branch::Plus { 1.0 } else { -1.0 };
         for (k, tt) in curve.sample(721).into_iter().enumerate() {
+            assert!((0.0..=PI).contains(&tt.theta), "{} point {k}: theta {}", curve.name(), tt.theta);
             let r = orientation_from_tt(tt);
-            let sines = leg_sines(&r);
-            // The curve named for leg i is a singularity of leg i.
-            assert!(sines[curve.leg] < 1e-9, "{} point {k} {tt:?}: {sines:?}", curve.name());
-            let q = match inverse_kinematics(&r, WorkingMode::HOME) {
-                Ok(q) => q,
-                Err(_) => continue, // the leg's joint is undefined there: singular indeed
-            };
+            let v = platform_axes(&r);
+            // The curve named for leg i is where v_i = +u_i (C_i+) or -u_i (C_i-).
+            assert!((v[i] - base_axis(i) * side).norm() < 1e-9, "{} point {k} {tt:?}: v = {}", curve.name(), v[i]);
+            // There any joint angle closes leg i (w_i is normal to u_i = +-v_i); the other legs
+            // by their IK, except at the ends, where every leg is singular (trivial poses). B
+            // and A are both singular: Type 1 and Type 2 coincide.
+            if (0..3).any(|j| j != i && base_axis(j).cross(&v[j]).norm() < 1e-6) {
+                continue;
+            }
+            let mut q = [0.4; 3];
+            for j in (0..3).filter(|&j| j != i) {
+                q[j] = joint_from_intermediate_axis(j, &base_axis(j).cross(&v[j]).normalize());
+            }
+            assert!(closure_residuals(&q, &r).iter().all(|f| f.abs() < 1e-9));
             let jac = Jacobian::new(&q, &r);
-            assert!(jac.det_b().abs() < 1e-9 && jac.det_a().abs() < 1e-9);
+            assert!(jac.det_b().abs() < 1e-9 && jac.det_a().abs() < 1e-9, "{} point {k}: {jac:?}", curve.name());
+            checked += 1;
         }
     }
+    assert!(checked > 6 * 700, "only {checked} points checked");
 }
 
 #[test]

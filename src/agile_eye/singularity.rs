@@ -1,12 +1,15 @@
 //! The six singularity curves of the Agile Eye in T&T coordinates.
 //!
 //! Type 1 and Type 2 singularities coincide and occur only where some `v_i = +-u_i`: six
-//! curves, each a circle of rotations about one `u_i`, all through the four trivial
-//! orientations. With `eta_i = 0, 120, 240 deg` (the azimuths of `u_i` in the T&T frame) and
-//! `sigma0 = 60 deg`, with the parameter `t = phi - eta_i`:
+//! curves, each a circle of rotations about one `u_i`, `C_i+` where `v_i = u_i` and `C_i-`
+//! where `v_i = -u_i`; each passes through the two trivial orientations (`v_j = s_j u_j`,
+//! `s1 s2 s3 = 1`) with `s_i = +1`, resp. `-1`. With `eta_i = 0, 120, 240 deg` (the azimuths
+//! of `u_i` in the T&T frame) and `sigma0 = 60 deg`, with the parameter `t = phi - eta_i`:
 //!
 //! * `C_i+`: `tan(theta/2) = sqrt2 cos t`, `sigma = sigma0 + 60 deg + 2t`, `t in [-90, 90] deg`;
-//! * `C_i-`: `cot(theta/2) = -sqrt2 cos t`, `sigma = sigma0 + 60 deg`, `t in (-180, 180] deg`.
+//! * `C_i-`: `cot(theta/2) = -sqrt2 cos t`, `sigma = sigma0 + 60 deg`, `t in [90, 270] deg`
+//!   (where `cos t <= 0`, so that `theta` stays in `[2 acot sqrt2, 180 deg]`; the other half of
+//!   the circle of `t` gives the same orientations again, at `(phi + 180 deg, 360 deg - theta)`).
 //!
 //! A slice of constant sigma meets each `C_i+` in one point, and contains the three `C_i-`
 //! curves whole where `sigma = sigma0 + 60 deg (mod 360)`.
@@ -59,12 +62,13 @@ impl SingularityCurve {
         self.leg as f64 * 2.0 * FRAC_PI_3
     }
 
-    /// The parameter range of `t = phi - eta_i`: `[-pi/2, pi/2]` for `C+`, `[-pi, pi]` for `C-`
-    /// (both ends give the same point: the curves are closed).
+    /// The parameter range of `t = phi - eta_i`: `[-pi/2, pi/2]` for `C+`, `[pi/2, 3 pi/2]` for
+    /// `C-`. Both ends are one orientation, at `theta = 0` for `C+` and `theta = pi` for `C-`
+    /// (where `phi` and `phi + pi` coincide): the curves are closed.
     pub fn parameter_range(&self) -> (f64, f64) {
         match self.branch {
             Branch::Plus => (-FRAC_PI_2, FRAC_PI_2),
-            Branch::Minus => (-PI, PI),
+            Branch::Minus => (FRAC_PI_2, 3.0 * FRAC_PI_2),
         }
     }
 
@@ -78,7 +82,8 @@ impl SingularityCurve {
                 TiltTorsion::new(phi, theta, wrap_pi(MINUS_TORSION + 2.0 * t))
             }
             Branch::Minus => {
-                let theta = 2.0 * 1f64.atan2(-SQRT_2 * t.cos());
+                // cos t <= 0 on the range; clamp the rounding at its ends to theta <= pi.
+                let theta = (2.0 * 1f64.atan2(-SQRT_2 * t.cos())).min(PI);
                 TiltTorsion::new(phi, theta, wrap_pi(MINUS_TORSION))
             }
         }

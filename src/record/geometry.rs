@@ -70,7 +70,7 @@ pub fn slice_curves(raster: &Raster, sigma: f64, dash: usize) -> Vec<(Singularit
         .map(|c| {
             let mut dashes = Vec::new();
             let mut current: Strip2 = Vec::new();
-            for (k, tt) in c.sample(1441).into_iter().enumerate() {
+            for (k, tt) in c.sample(721).into_iter().enumerate() {
                 let on = (k / dash).is_multiple_of(2) && tt.theta <= raster.theta_max;
                 if on {
                     current.push(to_image(raster, tt.phi, tt.theta));
@@ -185,5 +185,39 @@ impl RobotDrawing {
             platform: [0, 1, 2, 0].iter().map(|&i| f32s(&(v[i] * DISTAL_RADIUS))).collect(),
             camera: f32s(&(d * 1.4)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_curves_in_tt_space_stay_within_a_half_turn_of_tilt() {
+        for (curve, strip) in tt_space_curves() {
+            assert!(strip.len() > 100, "{}", curve.name());
+            for p in &strip {
+                let radius = (p[0] as f64).hypot(p[1] as f64);
+                assert!(radius <= 180.0 + 1e-3, "{} at {p:?}: tilt above 180 deg", curve.name());
+                if curve.branch == crate::agile_eye::singularity::Branch::Minus {
+                    assert!((p[2] - 120.0).abs() < 1e-3 && radius >= 70.0, "{} at {p:?}", curve.name());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_slice_at_120_deg_draws_the_minus_curves_inside_the_disc() {
+        let raster = Raster { pixels: 181, theta_max: 90f64.to_radians() };
+        let curves = slice_curves(&raster, 120f64.to_radians(), 6);
+        assert_eq!(curves.len(), 3);
+        for (_, dashes) in &curves {
+            assert!(dashes.len() > 10);
+            for p in dashes.iter().flatten() {
+                let (x, y) = (p[0] as f64 - 90.5, 90.5 - p[1] as f64);
+                assert!(x.hypot(y) <= 90.5 + 1e-3, "{p:?} outside the disc");
+            }
+        }
+        assert!(slice_curves(&raster, 0.0, 6).is_empty());
     }
 }
