@@ -55,7 +55,7 @@ pub enum MethodArg {
     Grid,
     /// The 8 corners of the box only.
     Corners,
-    /// Proven maxima: attained lower and proven upper bounds within --tol (see README).
+    /// Proven maxima: attained lower and proven upper bounds within --tol (see docs/method.md).
     Certified,
 }
 

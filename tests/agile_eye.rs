@@ -1,4 +1,4 @@
-//! The Agile Eye conventions (shared/docs/agile-eye-kinematics.md), each claim re-checked:
+//! The Agile Eye conventions (docs/conventions.md, whose numbered claims the tests name), each re-checked:
 //! home, IK/DK round trips in all 8 working modes, the assembly-mode structure, Newton vs
 //! closed form, the Jacobian vs finite differences, and the six singularity curves.
 

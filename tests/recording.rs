@@ -298,3 +298,50 @@ fn recording_snapshot_with_compare_and_all_modes() {
     let (_dir, _, chunks, _) = recorded_with(&["--compare", "--mode", "all"]);
     insta::assert_snapshot!(dump(&chunks));
 }
+
+/// The entity paths of the README's table of the recording, as regular expressions: `{a,b}`
+/// alternatives, `<label>` any one path part, the leading `/` of the recorded paths (the
+/// first column's code spans with a `/` in them).
+fn documented_paths() -> Vec<(String, regex_lite::Regex)> {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let section = readme.split("### The recording").nth(1).expect("a recording section");
+    let table = section.split("\n\n").find(|p| p.starts_with("| path")).expect("the table");
+    let mut out = Vec::new();
+    for row in table.lines().filter(|l| l.starts_with("| `")) {
+        let cell = row.split('|').nth(1).unwrap();
+        for pattern in cell.split('`').skip(1).step_by(2).filter(|p| p.contains('/')) {
+            let mut re = String::from("^/");
+            let mut rest = pattern;
+            while let Some(c) = rest.chars().next() {
+                if let Some(body) = rest.strip_prefix('{') {
+                    let end = body.find('}').unwrap();
+                    re +=
+                        &format!("({})", body[..end].split(',').map(regex_lite::escape).collect::<Vec<_>>().join("|"));
+                    rest = &body[end + 1..];
+                } else if let Some(body) = rest.strip_prefix("<label>") {
+                    re += "[^/]+";
+                    rest = body;
+                } else {
+                    re += &regex_lite::escape(&c.to_string());
+                    rest = &rest[c.len_utf8()..];
+                }
+            }
+            out.push((pattern.to_owned(), regex_lite::Regex::new(&(re + "$")).unwrap()));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_readme_documents_every_entity_and_every_documented_entity_is_logged() {
+    let (_dir, _, chunks, _) = recorded_with(&["--method", "certified", "--compare", "--mode", "all"]);
+    let documented = documented_paths();
+    assert!(documented.len() > 30, "only {} documented paths", documented.len());
+    let logged: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    for path in &logged {
+        assert!(documented.iter().any(|(_, re)| re.is_match(path)), "{path} is logged but not in the README's table");
+    }
+    for (pattern, re) in &documented {
+        assert!(logged.iter().any(|p| re.is_match(p)), "{pattern} is in the README's table but not logged");
+    }
+}

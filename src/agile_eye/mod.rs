@@ -1,5 +1,5 @@
 //! The Agile Eye, a 3-RRR spherical parallel robot, in the conventions of
-//! `shared/docs/agile-eye-kinematics.md` (after Bonev, Chablat & Wenger, ICRA 2006).
+//! `docs/conventions.md` (after Bonev, Chablat & Wenger, ICRA 2006).
 //!
 //! * Base frame: the actuated axes are `u1 = e1, u2 = e2, u3 = e3`. Joint `i` turns
 //!   `w_i = Rot(u_i, q_i) w_i0` with `w10 = e3, w20 = e1, w30 = e2`.

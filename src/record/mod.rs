@@ -4,39 +4,9 @@
 //! logged. Each log call is sent as its own chunk, in call order (see [`Recording`]), so
 //! equal runs write equal chunk sequences.
 //!
-//! The entity paths are an interface (documented in the README):
-//!
-//! | path | archetype | when |
-//! |---|---|---|
-//! | `__properties/parameters` | recording properties (`AnyValues`): `sigma_deg`, `theta_max_deg`, `pixels`, `eps_deg`, `method`, `mode`; `samples` (`grid`) or `tol` and `budget` (`certified`) | static |
-//! | `maps/alpha_max_deg`, `maps/beta_max_deg` | `DepthImage` f32, degrees, NaN outside the disc and at singular pixels | per slice |
-//! | `maps/alpha_amplification`, `maps/beta_amplification` | `DepthImage` f32, alpha_max/eps and beta_max/eps | per slice |
-//! | `maps/mask` | `Image` RGBA: opaque outside the disc and at singular pixels, transparent elsewhere | per slice |
-//! | `maps/alpha_gap`, `maps/beta_gap` | `DepthImage` f32, relative gap (upper − lower)/lower (`certified` only) | per slice |
-//! | `maps/argmax` | `AnnotationContext`: the classes of the argmax maps | static |
-//! | `maps/argmax/alpha`, `maps/argmax/beta` | `SegmentationImage` u8: 1 corner, 2 edge, 3 face, 4 inside, 0 unknown (outside, singular, uncertified) | per slice |
-//! | `polar/rings`, `polar/spokes` | `LineStrips2D`: tilt rings every 15°, azimuth spokes every 30° | static |
-//! | `polar/labels` | `Points2D` with labels | static |
-//! | `legend/gradient` | `LineStrips2D`: the colour scale's cells | static |
-//! | `legend/labels` | `Points2D` with labels | static |
-//! | `singularities/slice/points` | `LineStrips2D`: crosses where the slice meets C1+, C2+, C3+ | per slice |
-//! | `singularities/slice/curves` | `LineStrips2D`: the C− curves, dashed, where they lie in the slice (σ = 120°) | per slice |
-//! | `singularities/tt_space/curves` | `LineStrips3D`: the six curves in T&T space | static |
-//! | `singularities/tt_space/slice` | `LineStrips3D`: the slice's rim in T&T space | per slice |
-//! | `robot/actuators`, `home/robot/actuators` | `Arrows3D`: the actuator axes u1, u2, u3 | static |
-//! | `robot/{nominal,actual}/{proximal,distal,platform}` | `LineStrips3D`: the robot at the slice's worst-alpha pixel, nominal and worst actual | per slice (where that pose is regular) |
-//! | `robot/{nominal,actual}/camera` | `Arrows3D`: the camera axis, same poses | per slice (same) |
-//! | `home/robot/{proximal,distal,platform}`, `home/robot/camera` | `LineStrips3D`, `Arrows3D`: the robot at home (q = 0) | static |
-//! | `stats/alpha_max_deg/{max,mean}`, `stats/beta_max_deg/{max,mean}`, `stats/singular_pixels`, `stats/uncertified_pixels` (`certified` only) | `SeriesLines` (the series' names) | static |
-//! | the same | `Scalars` (finite values only) | per slice |
-//! | `compare/euler_{zyx,zyz}/{robot_base,tt_base,difference}/angle{1,2,3}_deg` | `DepthImage` f32, largest per-angle Euler error in each base frame and their difference, degrees (`--compare`) | per slice |
-//! | `compare/pair/tt_base/{alpha,beta}_max_deg`, `compare/pair/difference/{alpha,beta}_deg` | `DepthImage` f32, the error pair in the T&T frame and its difference from the robot frame's (`--compare`) | per slice |
-//! | `compare/rotation_angle_max_deg`, `compare/tilt_share` | `DepthImage` f32, largest rotation angle and its tilt share (`--compare`) | per slice |
-//! | `compare/notes` | `TextDocument` markdown: this slice's comparison in numbers (`--compare`) | per slice |
-//! | `modes/<label>/{alpha,beta}_max_deg` | `DepthImage` f32, each working mode's maps; `+` is escaped in the path's string form, `modes/\+-\+/...` (`--mode all`) | per slice |
-//! | `modes/notes` | `TextDocument` markdown: how the modes' maps differ, and the symmetry checks (`--mode all`) | per slice |
-//! | `notes/about` | `TextDocument` markdown: what the recording shows | static |
-//! | `notes/slice` | `TextDocument` markdown: this slice's figures | per slice |
+//! The entity paths are an interface, documented once, in the README's table of the
+//! recording (section "The recording"); a change of a path, an archetype or of what is
+//! static goes there too.
 //!
 //! Timeline: `sigma_deg` (sequence, whole degrees). The blueprint (its own store) lays out
 //! the views.

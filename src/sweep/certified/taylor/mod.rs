@@ -13,10 +13,11 @@
 //!   `q_i = (w0_i . omega1)(v0_i . omega1) / 2 + delta_i (c_i . omega1)`, `c_i = v0_i x uw0_i`.
 //!
 //! **The remainder** (`remainder.rs`). At `omega^ = omega1 + omega2` every `|G_i|` is of third
-//! order, bounded term by term. With `C = A^-1` (as computed), `|C y| <= sum_i |C_i| |y_i|`
-//! over its columns, and `kappa = sum_i |C_i| (1.5 |omega| + eps)` bounding `|I - C D_omega G|`
-//! on a ball of radius `rho` about `omega^` (each row of `D_omega G` is within that of `A`'s),
-//! `|C G(omega^)| + kappa rho <= rho` with `kappa < 1` makes `omega -> omega - C G` a
+//! order, bounded term by term. With `C = A^-1` (as computed; `D_omega G = -A` at the
+//! nominal), `|C y| <= sum_i |C_i| |y_i|` over its columns, and
+//! `kappa = sum_i |C_i| (1.5 |omega| + eps)` bounding `|I + C D_omega G|` on a ball of radius
+//! `rho` about `omega^` (each row of `D_omega G` is within that of `-A`'s),
+//! `|C G(omega^)| + kappa rho <= rho` with `kappa < 1` makes `omega -> omega + C G` a
 //! contraction of the ball (Krawczyk): the DK has exactly one solution in it, continuous in
 //! `delta` from the nominal, and no leg gets near a singularity there
 //! (`|u_i x v_i| >= |b_i| - |omega|`), so it is the branch the sign-matched closed form

@@ -207,12 +207,14 @@ fn tilt_cross([pd, pe1, pe2]: &[Projection; 3]) -> (f64, PerAxis) {
     (c1.hypot(c2), std::array::from_fn(|j| s1[j].hypot(s2[j])))
 }
 
-/// Each row of `D_omega G` is within `JACOBIAN_DRIFT |omega| + eps` of `A`'s on the ball
-/// (the joint turns `w_i` by at most `eps`, the platform `v_i` by at most `|omega|`, with
-/// room for the exponential's higher terms at `|omega| <= W_MAX`).
+/// Each row of `D_omega G` is within `JACOBIAN_DRIFT |omega| + eps` of its value `-A_i` at the
+/// nominal on the ball: the joint turns `w_i` by at most `2 sin(eps/2) <= eps`, the platform
+/// moves `v_i` by at most `2 sin(|omega|/2)`, and the exponential's left Jacobian differs from
+/// the identity by at most `(|omega|/2) sqrt(1 + |omega|^2/9)`; for `|omega| <= W_MAX` the last
+/// two stay below `1.5 |omega|`.
 const JACOBIAN_DRIFT: f64 = 1.5;
-/// `|I - C A|`, the rounding of the computed inverse: below `3 cond(A) 2^-52` with
-/// `cond(A) <= CONDITION_MAX` (see `expansion.rs`).
+/// `|I - C A|`, the rounding of the computed inverse: of the order of `cond(A) 2^-52`, with
+/// `cond(A) <= sqrt3 CONDITION_MAX` (`expansion.rs`), below `4e-12`.
 const INVERSE_RESIDUAL: f64 = 1e-11;
 /// The first radius tried is this much above the residual's image, so that the contraction
 /// test has room once `kappa` is evaluated on the ball itself.
@@ -220,15 +222,18 @@ const RADIUS_ROOM: f64 = 1.05;
 /// The largest contraction factor accepted: beyond it `1 / (1 - kappa)` inflates the
 /// slopes' bounds too much to settle anything.
 const KAPPA_MAX: f64 = 0.9;
-/// Over the ball (`|omega| <= W_MAX`): the change of `D_omega G_i` per unit of `omega`
-/// (`JACOBIAN_LIPSCHITZ`), of `d G_i / d delta_i` and of `exp([omega]) y` for unit `y`
-/// (`ROTATION_LIPSCHITZ`, above the exponential's Lipschitz constant on SO(3), 1), and of
-/// `D_omega x` (`AXIS_JACOBIAN_LIPSCHITZ`, above `e^W`).
+/// Lipschitz constants over the ball (`|omega| <= W_MAX`), per unit of `omega`: of
+/// `D_omega G_i` (`JACOBIAN_LIPSCHITZ`) and of `D_omega x` (`AXIS_JACOBIAN_LIPSCHITZ`), both at
+/// least the bound `e^W` of the exponential's second derivative from its series; of
+/// `exp([omega]) y` for a unit `y`, which also moves `d G_i / d delta_i`
+/// (`ROTATION_LIPSCHITZ`, above 1: the exponential of SO(3) is 1-Lipschitz, its left Jacobian
+/// having norm 1).
 const JACOBIAN_LIPSCHITZ: f64 = 1.7;
 const ROTATION_LIPSCHITZ: f64 = 1.11;
 const AXIS_JACOBIAN_LIPSCHITZ: f64 = 1.25;
 /// `|tau - omega . d0| <= TWIST_CUBIC |omega|^3` and `|d tau / d omega - d0| <=
-/// TWIST_GRADIENT |omega|^2` for `|omega| <= W_MAX`.
+/// TWIST_GRADIENT |omega|^2` for `|omega| <= W_MAX` (sampled over that ball, the ratios stay
+/// below 0.033 and 0.097).
 const TWIST_CUBIC: f64 = 0.18;
 const TWIST_GRADIENT: f64 = 0.6;
 
@@ -239,7 +244,7 @@ impl Bounds {
         let c = &z.col_norms;
         let c_sum = c[0] + c[1] + c[2];
         // Krawczyk on the ball of radius rho: |C G(omega^)| + kappa rho <= rho, with
-        // kappa <= sum_i |C_i| (JACOBIAN_DRIFT |omega| + eps) + |I - C A|.
+        // kappa >= |I + C D_omega G| <= sum_i |C_i| (JACOBIAN_DRIFT |omega| + eps) + |I - C A|.
         let c_res = c[0] * r.res[0] + c[1] * r.res[1] + c[2] * r.res[2];
         let kappa_at = |radius: f64| c_sum * (JACOBIAN_DRIFT * (w + radius) + eps) + INVERSE_RESIDUAL;
         let rho = RADIUS_ROOM * c_res / (1.0 - kappa_at(0.0));
