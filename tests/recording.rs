@@ -39,26 +39,28 @@ fn recorded_with(extra: &[&str]) -> (tempfile::TempDir, std::path::PathBuf, Vec<
     (dir, path, chunks, blueprint_msgs)
 }
 
-/// Every recording-store chunk, decoded. Panics on a decode error, trailing bytes, or any
-/// warning the decoder logs (it reports those only through `re_log`).
+/// Every recording-store chunk, decoded, and the number of blueprint messages. Panics on a
+/// decode error, trailing bytes, or any warning the decoder logs.
 fn decode(path: &Path) -> (Vec<Chunk>, usize) {
+    let (chunks, blueprint) = decode_stores(path);
+    (chunks, blueprint.len())
+}
+
+/// The recording's chunks and the blueprint's, decoded. Panics on a decode error, trailing
+/// bytes, or any warning the decoder logs (it reports those only through `re_log`).
+fn decode_stores(path: &Path) -> (Vec<Chunk>, Vec<Chunk>) {
     use rerun::external::re_log;
     static LOGGING: std::sync::Once = std::sync::Once::new();
     LOGGING.call_once(|| re_log::setup_logging_with_filter("warn"));
     let warnings = re_log::add_log_msg_receiver(re_log::LevelFilter::WARN);
     let bytes = std::fs::read(path).unwrap();
     let mut iter = DecoderApp::decode_eager(bytes.as_slice()).expect("an RRD file");
-    let mut chunks = Vec::new();
-    let mut blueprint_msgs = 0;
+    let (mut chunks, mut blueprint) = (Vec::new(), Vec::new());
     for msg in iter.by_ref() {
         match msg.expect("decodes") {
             LogMsg::ArrowMsg(store, arrow) => {
                 let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
-                if store.kind() == rerun::StoreKind::Recording {
-                    chunks.push(chunk);
-                } else {
-                    blueprint_msgs += 1;
-                }
+                if store.kind() == rerun::StoreKind::Recording { chunks.push(chunk) } else { blueprint.push(chunk) }
             }
             LogMsg::SetStoreInfo(_) | LogMsg::BlueprintActivationCommand(_) => {}
         }
@@ -70,7 +72,7 @@ fn decode(path: &Path) -> (Vec<Chunk>, usize) {
         .map(|m| format!("{}: {}", m.target, m.message))
         .collect();
     assert!(logged.is_empty(), "the decoder warned: {logged:?}");
-    (chunks, blueprint_msgs)
+    (chunks, blueprint)
 }
 
 /// The f32 pixels of every DepthImage row of `entity`, by `sigma_deg`.
@@ -343,5 +345,90 @@ fn the_readme_documents_every_entity_and_every_documented_entity_is_logged() {
     }
     for (pattern, re) in &documented {
         assert!(logged.iter().any(|p| re.is_match(p)), "{pattern} is in the README's table but not logged");
+    }
+}
+
+/// The strings of every `component` row of `entity`, by `sigma_deg`.
+fn texts(chunks: &[Chunk], entity: &str, component: rerun::ComponentIdentifier) -> BTreeMap<i64, Vec<String>> {
+    let mut out = BTreeMap::new();
+    for c in chunks.iter().filter(|c| c.entity_path().to_string() == entity) {
+        let times = c.timelines()[&rerun::TimelineName::from("sigma_deg")].times_raw().to_vec();
+        for (t, labels) in times.iter().zip(c.iter_component::<rerun::components::Text>(component)) {
+            out.insert(*t, labels.iter().map(|l| l.0.to_string()).collect());
+        }
+    }
+    out
+}
+
+#[test]
+fn the_recording_opens_paused_with_each_slice_named_on_its_maps() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.rrd");
+    record_with(&path, &[]);
+    let (chunks, blueprint) = decode_stores(&path);
+    // The time panel's play state is Paused (1), so the viewer stays on the first slice.
+    use rerun::blueprint::components::PlayState;
+    let mut states: Vec<u8> = Vec::new();
+    for c in &blueprint {
+        for d in c.components().component_descriptors() {
+            if d.component_type.is_some_and(|t| t.as_str() == "rerun.blueprint.components.PlayState") {
+                states.extend(c.iter_component::<PlayState>(d.component).flat_map(|v| v.to_vec()).map(|s| s as u8));
+            }
+        }
+    }
+    assert_eq!(states, [rerun::blueprint::components::PlayState::Paused as u8], "play states {states:?}");
+    let titles = texts(&chunks, "/polar/slice", rerun::Points2D::descriptor_labels().component);
+    assert_eq!(titles.get(&0).map(Vec::as_slice), Some(["σ = 0°".to_owned()].as_slice()));
+    assert_eq!(titles.get(&120).map(Vec::as_slice), Some(["σ = 120°".to_owned()].as_slice()));
+}
+
+#[test]
+fn the_singular_crosses_are_named_clear_of_the_azimuth_labels() {
+    let (_dir, _, chunks, _) = recorded();
+    let positions = |entity: &str| -> BTreeMap<i64, Vec<[f32; 2]>> {
+        let component = rerun::Points2D::descriptor_positions().component;
+        let mut out = BTreeMap::new();
+        for c in chunks.iter().filter(|c| c.entity_path().to_string() == entity) {
+            let times: Vec<i64> = c
+                .timelines()
+                .get(&rerun::TimelineName::from("sigma_deg"))
+                .map_or(vec![i64::MIN], |t| t.times_raw().to_vec());
+            for (t, p) in times.iter().zip(c.iter_component::<rerun::components::Position2D>(component)) {
+                out.insert(*t, p.iter().map(|p| [p.x(), p.y()]).collect());
+            }
+        }
+        out
+    };
+    let names = texts(&chunks, "/singularities/slice/labels", rerun::Points2D::descriptor_labels().component);
+    assert_eq!(names[&0], ["C1+", "C2+", "C3+"]);
+    let azimuths = &positions("/polar/labels")[&i64::MIN];
+    // 31 pixels: a label box is about 3 pixels wide here; the crosses at sigma = 0 lie at
+    // tilts of about 70 deg, next to the azimuth labels at 84 deg.
+    for (t, labels) in positions("/singularities/slice/labels") {
+        for p in labels {
+            let nearest = azimuths.iter().map(|a| (a[0] - p[0]).hypot(a[1] - p[1])).fold(f32::INFINITY, f32::min);
+            assert!(nearest > 2.0, "sigma {t}: a cross's name at {p:?} is {nearest} from an azimuth label");
+        }
+    }
+}
+
+#[test]
+fn the_largest_errors_are_also_plotted_as_log10() {
+    let (_dir, _, chunks, _) = recorded();
+    let series = |entity: &str| -> Vec<f64> {
+        let component = rerun::Scalars::descriptor_scalars().component;
+        chunks
+            .iter()
+            .filter(|c| c.entity_path().to_string() == entity)
+            .flat_map(|c| {
+                c.iter_component::<rerun::components::Scalar>(component).flat_map(|v| v.to_vec()).collect::<Vec<_>>()
+            })
+            .map(|s| s.0.0)
+            .collect()
+    };
+    for m in ["alpha", "beta"] {
+        let (max, log) = (series(&format!("/stats/{m}_max_deg/max")), series(&format!("/stats/{m}_max_deg/log10_max")));
+        assert_eq!(max.len(), 2);
+        assert_eq!(log, max.iter().map(|x| x.log10()).collect::<Vec<_>>());
     }
 }

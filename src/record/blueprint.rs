@@ -4,6 +4,7 @@ use super::TIMELINE;
 use super::maps::mode_path;
 use crate::agile_eye::WorkingMode;
 use crate::euler::Convention;
+use rerun::blueprint::components::PlayState;
 use rerun::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel,
     TimeSeriesView, Vertical,
@@ -127,9 +128,19 @@ fn side_column() -> Vertical {
             .with_origin("/singularities/tt_space")
             .into(),
         Tabs::new([
-            TimeSeriesView::new("Errors over σ (deg)")
+            // The largest errors span three decades from slice to slice (next to singularities
+            // and far from them): on a log axis, which Rerun's plots lack, as log10 values.
+            TimeSeriesView::new("Largest errors over σ (log10 deg)")
                 .with_origin("/stats")
-                .with_contents(["+ /stats/alpha_max_deg/**", "+ /stats/beta_max_deg/**"])
+                .with_contents(["+ /stats/alpha_max_deg/log10_max", "+ /stats/beta_max_deg/log10_max"])
+                .into(),
+            TimeSeriesView::new("Mean errors over σ (deg)")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/alpha_max_deg/mean", "+ /stats/beta_max_deg/mean"])
+                .into(),
+            TimeSeriesView::new("Largest errors over σ (deg)")
+                .with_origin("/stats")
+                .with_contents(["+ /stats/alpha_max_deg/max", "+ /stats/beta_max_deg/max"])
                 .into(),
             TimeSeriesView::new("Pixel counts over σ")
                 .with_origin("/stats")
@@ -164,5 +175,7 @@ pub fn blueprint(contents: &Contents) -> Blueprint {
     } else {
         main.into()
     };
-    Blueprint::new(root).with_auto_views(false).with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+    // Paused: the viewer opens on the first slice instead of playing through to the last.
+    let time = TimePanel::new().with_timeline(TIMELINE).with_play_state(PlayState::Paused);
+    Blueprint::new(root).with_auto_views(false).with_time_panel(time)
 }

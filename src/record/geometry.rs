@@ -46,6 +46,15 @@ pub fn label_at(raster: &Raster, phi: f64, theta: f64) -> [f32; 2] {
     to_image(raster, phi, theta)
 }
 
+/// The point `distance` (image units) from `p` toward the centre of the disc of `raster`;
+/// `p` itself at the centre.
+pub fn toward_centre(raster: &Raster, p: [f32; 2], distance: f32) -> [f32; 2] {
+    let c = raster.pixels as f32 / 2.0;
+    let (dx, dy) = (c - p[0], c - p[1]);
+    let len = dx.hypot(dy);
+    if len <= distance { [c, c] } else { [p[0] + dx / len * distance, p[1] + dy / len * distance] }
+}
+
 /// A cross (two strokes) of half-size `s` at `p`.
 pub fn cross(p: [f32; 2], s: f32) -> [Strip2; 2] {
     [vec![[p[0] - s, p[1] - s], [p[0] + s, p[1] + s]], vec![[p[0] - s, p[1] + s], [p[0] + s, p[1] - s]]]

@@ -63,6 +63,7 @@ mod colors {
     pub const NOMINAL: [u8; 3] = [90, 160, 255];
     pub const ACTUAL: [u8; 3] = [255, 150, 40];
     pub const BASE: [u8; 3] = [170, 170, 170];
+    pub const LABEL: [u8; 4] = [255, 255, 255, 255];
 }
 
 /// The static part: the parameters as properties, the polar frame, the legend, the argmax
@@ -94,6 +95,7 @@ pub fn log_slice(
 ) -> Result<(), RecordError> {
     let at = At::Slice(slice.sigma_deg);
     maps::log_maps(rec, at, scales, slice)?;
+    overlays::log_slice_title(rec, at, &slice.raster, slice.sigma_deg)?;
     singularities::log_slice(rec, at, slice)?;
     if let Some(pose) = worst {
         robot::log_worst_pose(rec, at, pose)?;

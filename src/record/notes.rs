@@ -69,13 +69,16 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
          x = (col + 0.5 − P/2)·2θmax/P, y = (P/2 − row − 0.5)·2θmax/P, θ = hypot(x, y), φ = atan2(y, x). \
          The colour scale is the same on every slice and for α and β: 0 to {:.4}° (viridis; brighter is worse; values \
          above are clipped). Pixels outside the disc, or where the nominal or a perturbed pose is singular or leaves \
-         its assembly mode, are NaN (no value on hover).\n\n\
+         its assembly mode, are NaN (no value on hover). Hovering a map shows its value as `Val`, in degrees (the \
+         viewer also reads it as a distance, `Depth`, in mm or m, which means nothing here); the slice's torsion is \
+         written in each map's top left corner.\n\n\
          Red crosses are where the slice meets the singularity curves C1+, C2+, C3+; at σ = 120° the slice contains \
          the curves C1−, C2−, C3− whole (dashed). Errors grow without bound toward them.\n\n\
          The amplification tabs show α_max/ε and β_max/ε (shared scale 0 to {:.1}); the argmax tabs show where in the \
          joint-error box the maximum was found: corner, edge, face or inside.\n\n\
          The 3D view poses the robot at the slice's worst-α pixel: blue is nominal, orange the worst actual pose \
-         (platform and camera axis).\n{certified}",
+         (platform and camera axis). The plots over σ show the largest errors as log10 of degrees (they span \
+         decades between slices next to singularities and far from them), and the mean errors in degrees.\n{certified}",
         parameters_markdown(parameters),
         raster.theta_max.to_degrees(),
         scales.color_max_deg,

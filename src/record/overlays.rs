@@ -35,7 +35,12 @@ pub(super) fn log_polar_frame(rec: &Recording, raster: &Raster) -> Result<(), Re
 }
 
 /// Labels alone: points too small to see, with their text shown.
-fn text_labels(positions: Vec<[f32; 2]>, labels: Vec<String>, color: [u8; 4], draw_order: f32) -> rerun::Points2D {
+pub(super) fn text_labels(
+    positions: Vec<[f32; 2]>,
+    labels: Vec<String>,
+    color: [u8; 4],
+    draw_order: f32,
+) -> rerun::Points2D {
     rerun::Points2D::new(positions)
         .with_labels(labels)
         .with_show_labels(true)
@@ -70,5 +75,13 @@ pub(super) fn log_legend(rec: &Recording, raster: &Raster, scales: &ColorScales)
     let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [left + (right - left) * *t as f32, y0 + h * 2.2]).collect();
     let mut labels: Vec<String> = ticks.iter().map(|t| format!("{:.3}°", max * t)).collect();
     labels[4] = format!("≥{:.3}°", max);
-    rec.log("legend/labels", At::Static, &text_labels(positions, labels, [255, 255, 255, 255], 46.0))
+    rec.log("legend/labels", At::Static, &text_labels(positions, labels, colors::LABEL, 46.0))
+}
+
+/// `polar/slice`: the slice's torsion in the disc's top left corner, on every map (the
+/// timeline's cursor alone reads as a plain number).
+pub(super) fn log_slice_title(rec: &Recording, at: At, raster: &Raster, sigma_deg: i64) -> Result<(), RecordError> {
+    let p = raster.pixels as f32;
+    let title = text_labels(vec![[0.08 * p, 0.04 * p]], vec![format!("σ = {sigma_deg}°")], colors::LABEL, 47.0);
+    rec.log("polar/slice", at, &title)
 }

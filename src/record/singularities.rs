@@ -1,6 +1,7 @@
 //! The singularities: where each slice meets them over its maps, and the six curves in T&T
 //! space.
 
+use super::overlays::text_labels;
 use super::{At, RecordError, Recording, colors, geometry};
 use crate::agile_eye::singularity::Branch;
 use crate::sweep::Slice;
@@ -27,22 +28,26 @@ pub(super) fn log_slice(rec: &Recording, at: At, slice: &Slice) -> Result<(), Re
     log_tt_space_slice(rec, at, slice)
 }
 
-/// `singularities/slice/points`: a labelled cross where the slice meets C1+, C2+, C3+.
+/// `singularities/slice/points`: a cross where the slice meets C1+, C2+, C3+, and
+/// `singularities/slice/labels`: their names, white, toward the disc's centre from each cross,
+/// clear of the azimuth labels near the rim and legible over the brightest colours.
 fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
     let raster = &slice.raster;
     let crosses = geometry::slice_crosses(raster, slice.sigma());
     let size = raster.pixels as f32 / 45.0;
     let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
-    let labels: Vec<String> = crosses.iter().flat_map(|(c, _)| [c.name(), String::new()]).collect();
     rec.log(
         "singularities/slice/points",
         at,
         &rerun::LineStrips2D::new(strips)
-            .with_labels(labels)
             .with_colors([colors::SINGULAR])
             .with_radii([rerun::Radius::new_ui_points(1.5)])
             .with_draw_order(60.0),
-    )
+    )?;
+    let positions: Vec<[f32; 2]> =
+        crosses.iter().map(|(_, p)| geometry::toward_centre(raster, *p, 3.0 * size)).collect();
+    let names: Vec<String> = crosses.iter().map(|(c, _)| c.name()).collect();
+    rec.log("singularities/slice/labels", at, &text_labels(positions, names, colors::LABEL, 61.0))
 }
 
 /// `singularities/slice/curves`: the curves lying whole in the slice, dashed.

@@ -4,11 +4,13 @@ use super::{At, RecordError, Recording};
 use crate::sweep::SliceStats;
 
 /// Each series' path and name.
-const SERIES: [(&str, &str); 6] = [
+const SERIES: [(&str, &str); 8] = [
     ("stats/alpha_max_deg/max", "max α_max (deg)"),
     ("stats/alpha_max_deg/mean", "mean α_max (deg)"),
+    ("stats/alpha_max_deg/log10_max", "log10 of max α_max (deg)"),
     ("stats/beta_max_deg/max", "max β_max (deg)"),
     ("stats/beta_max_deg/mean", "mean β_max (deg)"),
+    ("stats/beta_max_deg/log10_max", "log10 of max β_max (deg)"),
     ("stats/singular_pixels", "singular pixels"),
     ("stats/uncertified_pixels", "uncertified pixels"),
 ];
@@ -29,8 +31,10 @@ pub(super) fn log_stats(rec: &Recording, at: At, stats: &SliceStats) -> Result<(
     let values = [
         stats.alpha_max_deg.max,
         stats.alpha_max_deg.mean,
+        stats.alpha_max_deg.max.log10(),
         stats.beta_max_deg.max,
         stats.beta_max_deg.mean,
+        stats.beta_max_deg.max.log10(),
         stats.pixels.singular as f64,
         stats.uncertified.map_or(f64::NAN, |u| u as f64),
     ];
