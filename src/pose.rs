@@ -58,10 +58,27 @@ fn degrees(q: [f64; 3]) -> [f64; 3] {
     })
 }
 
+/// `x` degrees reduced to `(-180, 180]`, exactly: `%` is exact in floating point, and so is the
+/// shift by 360 (both operands lie within a factor 2 of each other, Sterbenz). Identity on
+/// `(-180, 180]`. Reducing after the conversion to radians would not be exact: the conversion
+/// rounds to a relative 2^-53 or so, up to about 0.2 rad at 1e17 deg.
+pub fn reduce_degrees(x: f64) -> f64 {
+    let r = x % 360.0;
+    if r > 180.0 {
+        r - 360.0
+    } else if r <= -180.0 {
+        r + 360.0
+    } else {
+        r
+    }
+}
+
 impl PoseReport {
-    /// For T&T angles in degrees and a working mode.
+    /// For T&T angles in degrees (stated as given, computed on as reduced by
+    /// [`reduce_degrees`]) and a working mode.
     pub fn new(tt_deg: [f64; 3], mode: WorkingMode) -> Self {
-        let r = orientation_from_tt(TiltTorsion::from_degrees(tt_deg[0], tt_deg[1], tt_deg[2]));
+        let [phi, theta, sigma] = tt_deg.map(reduce_degrees);
+        let r = orientation_from_tt(TiltTorsion::from_degrees(phi, theta, sigma));
         let working_modes = WorkingMode::all()
             .into_iter()
             .map(|m| ModeJoints { mode: m.to_string(), joints_deg: inverse_kinematics(&r, m).ok().map(degrees) })

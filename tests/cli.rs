@@ -227,3 +227,17 @@ fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
     assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
     assert!(!partial(), "a partial file was left behind");
 }
+
+#[test]
+fn pose_reduces_huge_angles_exactly_in_degrees() {
+    let without_tt = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("tt_deg");
+        v
+    };
+    let reduced = without_tt(pose_json(&["--tt=280,90,280"]));
+    assert_eq!(without_tt(pose_json(&["--tt=1e17,90,1e17"])), reduced);
+    assert_eq!(without_tt(pose_json(&["--tt=-80,90,-80"])), reduced);
+    assert_eq!(without_tt(pose_json(&["--tt=-1e17,90,-1e17"])), without_tt(pose_json(&["--tt=80,90,80"])));
+    // The angles are stated as given.
+    assert_eq!(pose_json(&["--tt=1e17,90,1e17"])["tt_deg"], serde_json::json!([1e17, 90.0, 1e17]));
+}
