@@ -4,7 +4,7 @@
 //! and exit status 2 before anything is computed or written.
 
 use crate::agile_eye::WorkingMode;
-use clap::error::ErrorKind;
+use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,13 +31,54 @@ impl Cli {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            // One line: clap's first, without its usage and tip paragraphs.
-            let text = e.render().to_string();
-            let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
-            eprintln!("rotacc: {}", line.trim_start_matches("error: "));
+            eprintln!("rotacc: {}", one_line(e));
             ExitCode::from(2)
         })
     }
+}
+
+/// The last paragraph of clap's error text, a hint that says nothing about the input.
+const HELP_HINT: &str = "For more information, try '--help'.";
+
+/// clap's error text as one line, whole: the message with its lists (missing arguments,
+/// possible values) and its tips (a similar argument or value), without the usage and
+/// [`HELP_HINT`], which only point elsewhere. The input it quotes has its control characters
+/// escaped; clap's own lines are joined by a space and its paragraphs by "; ".
+pub fn one_line(mut e: clap::Error) -> String {
+    let quoted: Vec<(ContextKind, ContextValue)> = e
+        .context()
+        .filter_map(|(kind, value)| match value {
+            ContextValue::String(s) => Some((kind, ContextValue::String(escape_controls(s)))),
+            ContextValue::Strings(v) => {
+                Some((kind, ContextValue::Strings(v.iter().map(|s| escape_controls(s)).collect())))
+            }
+            _ => None,
+        })
+        .collect();
+    for (kind, value) in quoted {
+        e.insert(kind, value);
+    }
+    e.insert(ContextKind::Usage, ContextValue::None);
+    let text = e.render().to_string();
+    let text = text.trim().strip_prefix("error: ").unwrap_or(text.trim());
+    let text = text.strip_suffix(HELP_HINT).unwrap_or(text);
+    let paragraphs: Vec<String> = text
+        .split("\n\n")
+        .map(|p| p.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" "))
+        .filter(|p| !p.is_empty())
+        .collect();
+    // Escaped again: a message with no context (a raw one) may quote input too.
+    let line = if paragraphs.is_empty() { "invalid arguments".to_owned() } else { paragraphs.join("; ") };
+    escape_controls(&line)
+}
+
+/// `s` with its control characters (line breaks among them) escaped as Rust writes them.
+fn escape_controls(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_control() { out.extend(c.escape_default()) } else { out.push(c) }
+    }
+    out
 }
 
 #[derive(Debug, Subcommand)]
@@ -59,6 +100,8 @@ pub enum MethodArg {
     Certified,
 }
 
+// Numeric options take values that start with a hyphen, so that a negative number gets its
+// range error rather than "unexpected argument".
 #[derive(Clone, Debug, Args)]
 pub struct SweepArgs {
     /// Torsion slices, whole degrees: START:STEP:STOP (inclusive) or a list A,B,C.
@@ -68,24 +111,24 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 90.0, value_parser = parse_theta_max, allow_hyphen_values = true)]
     pub theta_max: f64,
     /// Map size P (P x P pixels), odd, 3 to 2001.
-    #[arg(long, default_value_t = 181, value_parser = parse_pixels)]
+    #[arg(long, default_value_t = 181, value_parser = parse_pixels, allow_hyphen_values = true)]
     pub pixels: usize,
     /// Joint-error half-width eps, degrees: each actuated joint errs within +-eps.
     #[arg(long, default_value_t = 0.01, value_parser = parse_eps, allow_hyphen_values = true)]
     pub eps: f64,
     /// Grid samples per joint N (both ends included), 2 to 501 (`--method grid`).
-    #[arg(long, default_value_t = 11, value_parser = parse_samples)]
+    #[arg(long, default_value_t = 11, value_parser = parse_samples, allow_hyphen_values = true)]
     pub samples: usize,
     /// Maximisation method.
     #[arg(long, value_enum, default_value_t = MethodArg::Certified)]
     pub method: MethodArg,
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
-    #[arg(long, default_value_t = 1e-4, value_parser = parse_tol)]
+    #[arg(long, default_value_t = 1e-4, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
     /// Upper limit on the work `certified` spends per pixel and measure (regions of the
     /// joint-error box analysed). More certifies more pixels next to singularities, and takes
     /// longer; pixels it does not close within --tol are reported uncertified.
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
     /// map set per working mode under `modes/<label>/` (and `+++` in `maps/`).
@@ -96,7 +139,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub compare: bool,
     /// Worker threads (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u16>,
     /// Also write the per-slice statistics as one JSON object to FILE.
     #[arg(long, value_name = "FILE.json")]
@@ -147,15 +190,35 @@ pub struct Sigmas(pub Vec<i64>);
 /// At most this many slices in one run.
 pub const MAX_SLICES: usize = 721;
 
+/// The largest torsion accepted, whole degrees, either sign. Within it every torsion, every
+/// difference of two and every slice count is exact in both `i64` and `f64`, and the
+/// conversion to radians errs by at most `1e6 (pi / 180) 2^-53`, 2e-12 rad.
+pub const MAX_TORSION_DEG: i64 = 1_000_000;
+
+/// A finite number. Messages quote the text as given: the shortest decimal form of a number
+/// such as 1e-300 runs to hundreds of digits.
 fn parse_number(s: &str, what: &str) -> Result<f64, String> {
     let x: f64 = s.trim().parse().map_err(|_| format!("{what} {s:?} is not a number"))?;
-    if x.is_finite() { Ok(x) } else { Err(format!("{what} must be finite, got {s}")) }
+    if x.is_finite() { Ok(x) } else { Err(format!("{what} must be finite, got {}", s.trim())) }
 }
 
-fn whole_degrees(x: f64) -> Result<i64, String> {
-    if x.fract() != 0.0 || x.abs() > 1e6 {
+/// A number with no fractional part, in any notation a number takes (`2e2` is 200).
+fn parse_whole(s: &str, what: &str) -> Result<f64, String> {
+    let x = parse_number(s, what)?;
+    if x.fract() == 0.0 { Ok(x) } else { Err(format!("{what} {} is not a whole number", s.trim())) }
+}
+
+/// A torsion: whole degrees within [`MAX_TORSION_DEG`]; the range is checked first, since
+/// every number that large is whole.
+fn parse_torsion(s: &str, what: &str) -> Result<i64, String> {
+    let x = parse_number(s, what)?;
+    if x.abs() > MAX_TORSION_DEG as f64 {
+        return Err(format!("{what} {} is outside [-{MAX_TORSION_DEG}, {MAX_TORSION_DEG}] degrees", s.trim()));
+    }
+    if x.fract() != 0.0 {
         return Err(format!(
-            "torsion {x} is not a whole number of degrees (the recording's timeline sigma_deg counts whole degrees)"
+            "{what} {} is not a whole number of degrees (the recording's timeline sigma_deg counts whole degrees)",
+            s.trim()
         ));
     }
     Ok(x as i64)
@@ -173,11 +236,8 @@ pub fn parse_sigmas(s: &str) -> Result<Sigmas, String> {
         let [a, b, c] = parts[..] else {
             return Err(format!("torsion range {s:?} is not START:STEP:STOP"));
         };
-        let (start, step, stop) = (
-            whole_degrees(parse_number(a, "torsion")?)?,
-            whole_degrees(parse_number(b, "torsion step")?)?,
-            whole_degrees(parse_number(c, "torsion")?)?,
-        );
+        let (start, step, stop) =
+            (parse_torsion(a, "torsion")?, parse_torsion(b, "torsion step")?, parse_torsion(c, "torsion")?);
         if step == 0 || (stop - start).signum() * step.signum() < 0 {
             return Err(format!("torsion range {s:?} never reaches {stop} from {start} in steps of {step}"));
         }
@@ -187,7 +247,7 @@ pub fn parse_sigmas(s: &str) -> Result<Sigmas, String> {
         }
         (0..n).map(|k| start + k * step).collect()
     } else {
-        s.split(',').map(|p| parse_number(p, "torsion").and_then(whole_degrees)).collect::<Result<_, _>>()?
+        s.split(',').map(|p| parse_torsion(p, "torsion")).collect::<Result<_, _>>()?
     };
     if values.len() > MAX_SLICES {
         return Err(format!("{} torsion slices, more than {MAX_SLICES}", values.len()));
@@ -203,44 +263,44 @@ pub fn parse_sigmas(s: &str) -> Result<Sigmas, String> {
 
 fn parse_theta_max(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "theta-max")?;
-    if x > 0.0 && x < 180.0 { Ok(x) } else { Err(format!("theta-max must be in (0, 180) degrees, got {x}")) }
+    if x > 0.0 && x < 180.0 { Ok(x) } else { Err(format!("theta-max must be in (0, 180) degrees, got {}", s.trim())) }
 }
 
 /// The largest map side accepted.
 pub const MAX_PIXELS: usize = 2001;
 
 fn parse_pixels(s: &str) -> Result<usize, String> {
-    let p: usize = s.trim().parse().map_err(|_| format!("pixels {s:?} is not a whole number"))?;
-    if !(3..=MAX_PIXELS).contains(&p) || p.is_multiple_of(2) {
-        return Err(format!("pixels must be odd and in [3, {MAX_PIXELS}], got {p}"));
+    let p = parse_whole(s, "pixels")?;
+    if !(3.0..=MAX_PIXELS as f64).contains(&p) || p % 2.0 == 0.0 {
+        return Err(format!("pixels must be odd and in [3, {MAX_PIXELS}], got {}", s.trim()));
     }
-    Ok(p)
+    Ok(p as usize)
 }
 
 fn parse_eps(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "eps")?;
-    if x > 0.0 && x <= 10.0 { Ok(x) } else { Err(format!("eps must be in (0, 10] degrees, got {x}")) }
+    if x > 0.0 && x <= 10.0 { Ok(x) } else { Err(format!("eps must be in (0, 10] degrees, got {}", s.trim())) }
 }
 
 fn parse_tol(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "tol")?;
-    if (1e-12..=1.0).contains(&x) { Ok(x) } else { Err(format!("tol must be in [1e-12, 1], got {x}")) }
+    if (1e-12..=1.0).contains(&x) { Ok(x) } else { Err(format!("tol must be in [1e-12, 1], got {}", s.trim())) }
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "value")?;
-    if x > 0.0 { Ok(x) } else { Err(format!("must be positive, got {x}")) }
+    if x > 0.0 { Ok(x) } else { Err(format!("must be positive, got {}", s.trim())) }
 }
 
 /// The largest grid accepted per joint.
 pub const MAX_SAMPLES: usize = 501;
 
 fn parse_samples(s: &str) -> Result<usize, String> {
-    let n: usize = s.trim().parse().map_err(|_| format!("samples {s:?} is not a whole number"))?;
-    if !(2..=MAX_SAMPLES).contains(&n) {
-        return Err(format!("samples must be in [2, {MAX_SAMPLES}], got {n}"));
+    let n = parse_whole(s, "samples")?;
+    if !(2.0..=MAX_SAMPLES as f64).contains(&n) {
+        return Err(format!("samples must be in [2, {MAX_SAMPLES}], got {}", s.trim()));
     }
-    Ok(n)
+    Ok(n as usize)
 }
 
 /// One working mode, or all eight.
@@ -284,7 +344,7 @@ fn parse_tt(s: &str) -> Result<[f64; 3], String> {
     };
     let tt = [parse_number(a, "phi")?, parse_number(b, "theta")?, parse_number(c, "sigma")?];
     if !(0.0..=180.0).contains(&tt[1]) {
-        return Err(format!("theta must be in [0, 180] degrees, got {}", tt[1]));
+        return Err(format!("theta must be in [0, 180] degrees, got {}", b.trim()));
     }
     Ok(tt)
 }

@@ -61,12 +61,14 @@ fn pose_text_report() {
     assert!(text.contains("inverse kinematics") && text.contains("<- this pose") && text.contains("det A"));
 }
 
-fn assert_usage_error(args: &[&str], needle: &str) {
+/// Asserts exit status 2, one line on stderr holding `needle`, nothing on stdout; the line.
+fn assert_usage_error(args: &[&str], needle: &str) -> String {
     let out = rotacc().args(args).assert().code(2).get_output().clone();
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.trim_end().lines().count(), 1, "one line for {args:?}: {err}");
     assert!(err.contains(needle), "{args:?}: {err}");
     assert!(out.stdout.is_empty());
+    err
 }
 
 #[test]
@@ -240,4 +242,52 @@ fn pose_reduces_huge_angles_exactly_in_degrees() {
     assert_eq!(without_tt(pose_json(&["--tt=-1e17,90,-1e17"])), without_tt(pose_json(&["--tt=80,90,80"])));
     // The angles are stated as given.
     assert_eq!(pose_json(&["--tt=1e17,90,1e17"])["tt_deg"], serde_json::json!([1e17, 90.0, 1e17]));
+}
+
+#[test]
+fn clap_errors_keep_their_whole_message_on_one_line() {
+    for (args, needle) in [
+        (vec!["pose"], "not provided: --tt <PHI,THETA,SIGMA>"),
+        (vec!["--method", "GRID"], "[possible values: grid, corners, certified]"),
+        (vec!["--sigm", "0"], "tip: a similar argument exists: '--sigma'"),
+        (vec!["swep"], "tip: a similar subcommand exists: 'sweep'"),
+        // A value holding line breaks still gives one line.
+        (vec!["--method", "a\n\nb\r\nc"], r"invalid value 'a\n\nb\r\nc' for '--method <METHOD>' [possible values"),
+    ] {
+        let err = assert_usage_error(&args, needle);
+        assert!(!err.contains("Usage: rotacc") && !err.contains("try '--help'"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn numeric_options_give_their_range_error_for_negative_values() {
+    for (option, needle) in [
+        ("--tol", "tol must be in [1e-12, 1], got -1"),
+        ("--budget", "-1 is not in 1..=1000000"),
+        ("--samples", "samples must be in [2, 501], got -1"),
+        ("--pixels", "pixels must be odd and in [3, 2001], got -1"),
+        ("--threads", "-1 is not in 1..=1024"),
+        ("--eps", "eps must be in (0, 10] degrees, got -1"),
+        ("--theta-max", "theta-max must be in (0, 180) degrees, got -1"),
+        ("--color-max", "must be positive, got -1"),
+    ] {
+        assert_usage_error(&[option, "-1"], needle);
+    }
+}
+
+#[test]
+fn limits_are_named_and_numbers_quoted_as_given() {
+    assert_usage_error(&["--sigma", "1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
+    assert_usage_error(&["--sigma", "0:1:1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
+    assert_usage_error(&["--sigma", "1e-300"], "torsion 1e-300 is not a whole number of degrees");
+    assert_usage_error(&["--pixels", "2.5"], "pixels 2.5 is not a whole number");
+    // Every one of these is out of range, so nothing runs; the message quotes the text.
+    for option in ["--sigma", "--pixels", "--samples", "--tol"] {
+        for value in ["1e-300", "1e300", "-1e300"] {
+            let out = rotacc().args([option, value]).assert().code(2).get_output().clone();
+            let err = String::from_utf8(out.stderr).unwrap();
+            assert!(err.len() < 200 && err.contains(value), "{option} {value}: {err}");
+        }
+    }
+    assert_usage_error(&["pose", "--tt", "0,1e300,0"], "theta must be in [0, 180] degrees, got 1e300");
 }
