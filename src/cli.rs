@@ -6,6 +6,7 @@
 use crate::agile_eye::WorkingMode;
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -26,7 +27,7 @@ impl Cli {
     /// The command line of this process; or, when it asks for help or the version, that
     /// printed and exit status 0, and when it is wrong, one line on stderr and status 2.
     pub fn parse_or_exit() -> Result<Self, ExitCode> {
-        Cli::try_parse().map_err(|e| {
+        Cli::try_parse_checked_from(std::env::args_os()).map_err(|e| {
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
@@ -34,6 +35,32 @@ impl Cli {
             eprintln!("rotacc: {}", one_line(e));
             ExitCode::from(2)
         })
+    }
+
+    /// `args` (the program's name first) parsed, and checked against [`Cli::check`].
+    pub fn try_parse_checked_from<I, T>(args: I) -> Result<Self, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<OsString> + Clone,
+    {
+        let cli = Cli::try_parse_from(args)?;
+        cli.check()?;
+        Ok(cli)
+    }
+
+    /// The rules between arguments that clap's attributes cannot state.
+    fn check(&self) -> Result<(), clap::Error> {
+        let sweep = match &self.command {
+            Some(Command::Pose(_)) => return Ok(()),
+            Some(Command::Sweep(args)) => args,
+            None => &self.sweep,
+        };
+        let elsewhere = sweep.spawn || sweep.connect.is_some() || sweep.stdout || sweep.summary.is_some();
+        if sweep.no_file && !elsewhere {
+            let message = "--no-file leaves the results nowhere: add --spawn, --connect, --stdout or --summary";
+            return Err(clap::Error::raw(ErrorKind::MissingRequiredArgument, message));
+        }
+        Ok(())
     }
 }
 
@@ -147,8 +174,9 @@ pub struct SweepArgs {
     /// The recording to write.
     #[arg(short, long, default_value = "agile_eye.rrd", value_name = "FILE.rrd")]
     pub output: PathBuf,
-    /// Do not write the recording file (use with --spawn, --connect or --stdout).
-    #[arg(long)]
+    /// Do not write the recording file. The results must go somewhere else (--spawn,
+    /// --connect, --stdout or --summary), and -o names no file.
+    #[arg(long, conflicts_with = "output")]
     pub no_file: bool,
     /// Also stream to a new Rerun viewer started from PATH.
     #[arg(long)]

@@ -291,3 +291,140 @@ fn limits_are_named_and_numbers_quoted_as_given() {
     }
     assert_usage_error(&["pose", "--tt", "0,1e300,0"], "theta must be in [0, 180] degrees, got 1e300");
 }
+
+#[test]
+fn no_file_without_anywhere_for_the_results_is_refused_before_anything_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (vec!["--no-file", "-o", "x.rrd"], "'--no-file' cannot be used with '--output <FILE.rrd>'"),
+        (vec!["sweep", "--no-file", "--output=x.rrd", "--stdout"], "cannot be used with"),
+        (vec!["--no-file"], "--no-file leaves the results nowhere"),
+        (vec!["sweep", "--no-file", "-q", "--pixels", "3"], "--no-file leaves the results nowhere"),
+    ] {
+        let out = rotacc().current_dir(dir.path()).args(&args).assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle) && out.stdout.is_empty(), "{args:?}: {err}");
+    }
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "something was written");
+    // With a stream it runs, and writes nothing but the stream.
+    let out = rotacc()
+        .current_dir(dir.path())
+        .args(["--no-file", "--stdout", "-q", "--sigma", "0", "--pixels", "3", "--method", "corners"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(!out.stdout.is_empty());
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "a file was written");
+}
+
+/// Random argument lists, options and values chosen to provoke the edge cases: parsing never
+/// panics, every error renders as one line, and every accepted sweep is configured and every
+/// accepted pose reported without a panic (nothing is swept).
+#[test]
+fn random_argument_lists_never_panic_and_errors_are_one_line() {
+    use rand::{Rng, SeedableRng};
+    use rotacc::cli::{Cli, Command, one_line};
+    const OPTIONS: &[&str] = &[
+        "sweep",
+        "pose",
+        "--sigma",
+        "--theta-max",
+        "--pixels",
+        "--eps",
+        "--samples",
+        "--method",
+        "--tol",
+        "--budget",
+        "--mode",
+        "--compare",
+        "--threads",
+        "--summary",
+        "-o",
+        "--no-file",
+        "--spawn",
+        "--connect",
+        "--stdout",
+        "--recording-id",
+        "--color-max",
+        "-q",
+        "--tt",
+        "--json",
+        "--help",
+        "--sigm",
+    ];
+    const VALUES: &[&str] = &[
+        "-1",
+        "0",
+        "-0",
+        "1",
+        "2",
+        "3",
+        "181",
+        "2001",
+        "2003",
+        "0.5",
+        "1e-300",
+        "1e300",
+        "-1e300",
+        "5e-324",
+        "nan",
+        "-inf",
+        "0:30:120",
+        "0:0:0",
+        "120:-30:0",
+        "-1000000:1:-999281",
+        "1,1",
+        "-30,40,20",
+        "1e17,90,1e17",
+        "0,180,0",
+        "+++",
+        "all",
+        "++",
+        "-+-",
+        "grid",
+        "GRID",
+        "corners",
+        "",
+        " ",
+        "\n",
+        "a\n\nb",
+        "é",
+        "0.001",
+        "10",
+        "1e6",
+        "x.rrd",
+        "s.json",
+    ];
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    for _ in 0..3000 {
+        let mut args = vec!["rotacc".to_owned()];
+        for _ in 0..rng.random_range(1..=7) {
+            let (option, value) =
+                (OPTIONS[rng.random_range(0..OPTIONS.len())], VALUES[rng.random_range(0..VALUES.len())]);
+            match rng.random_range(0..4) {
+                0 => args.push(option.into()),
+                1 => args.push(value.into()),
+                2 => args.push(format!("{option}={value}")),
+                _ => args.extend([option.into(), value.into()]),
+            }
+        }
+        let checked = std::panic::catch_unwind(|| match Cli::try_parse_checked_from(&args) {
+            Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelp => {}
+            Err(e) => {
+                let line = one_line(e);
+                assert!(!line.contains(['\n', '\r']), "{args:?}: {line}");
+            }
+            Ok(cli) => match &cli.command {
+                Some(Command::Pose(p)) => {
+                    let report = rotacc::pose::PoseReport::new(p.tt, p.mode);
+                    let _ = (report.to_text(), serde_json::to_string(&report).unwrap());
+                }
+                Some(Command::Sweep(s)) => drop(rotacc::options::SweepOptions::from_cli_arguments(s)),
+                None => drop(rotacc::options::SweepOptions::from_cli_arguments(&cli.sweep)),
+            },
+        });
+        assert!(checked.is_ok(), "panic for {args:?}");
+    }
+}
