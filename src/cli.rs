@@ -140,7 +140,7 @@ pub struct SweepArgs {
     /// Map size P (P x P pixels), odd, 3 to 2001.
     #[arg(long, default_value_t = 181, value_parser = parse_pixels, allow_hyphen_values = true)]
     pub pixels: usize,
-    /// Joint-error half-width eps, degrees: each actuated joint errs within +-eps.
+    /// Joint-error half-width eps, degrees, 0.001 to 10: each actuated joint errs within +-eps.
     #[arg(long, default_value_t = 0.01, value_parser = parse_eps, allow_hyphen_values = true)]
     pub eps: f64,
     /// Grid samples per joint N (both ends included), 2 to 501 (`--method grid`).
@@ -220,8 +220,23 @@ pub const MAX_SLICES: usize = 721;
 
 /// The largest torsion accepted, whole degrees, either sign. Within it every torsion, every
 /// difference of two and every slice count is exact in both `i64` and `f64`, and the
-/// conversion to radians errs by at most `1e6 (pi / 180) 2^-53`, 2e-12 rad.
+/// conversion to radians errs by about `1e6 (pi / 180) 2^-53`, 2e-12 rad, a ten-millionth of
+/// the smallest `eps`.
 pub const MAX_TORSION_DEG: i64 = 1_000_000;
+
+/// The smallest joint error accepted, degrees. The closed-form kinematics round to about
+/// 2e-16 rad, so the error pair's relative rounding is about `1.5e-14 deg / eps`, and the
+/// certified bounds hold only while that stays far below their relative margin of 1e-9.
+/// Measured on a 41 x 41 raster at sigma = 0, 60 and 120 deg (certified against an 11^3
+/// grid): the certified upper bound first falls below a sampled value at eps = 1e-5 deg (by
+/// 5e-11), at 40 to 50 pixels per slice at 1e-6 deg (by 1.5e-8); the amplification
+/// alpha_max / eps is 12 to 15 % off at 1e-13 deg. The limit keeps a factor 100 from the
+/// first failure (docs/method.md, section 3.9).
+pub const EPS_MIN_DEG: f64 = 1e-3;
+
+/// The largest joint error accepted, degrees: the largest at which the certified bounds are
+/// checked against dense sampling (`tests/certified.rs`).
+pub const EPS_MAX_DEG: f64 = 10.0;
 
 /// A finite number. Messages quote the text as given: the shortest decimal form of a number
 /// such as 1e-300 runs to hundreds of digits.
@@ -307,7 +322,14 @@ fn parse_pixels(s: &str) -> Result<usize, String> {
 
 fn parse_eps(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "eps")?;
-    if x > 0.0 && x <= 10.0 { Ok(x) } else { Err(format!("eps must be in (0, 10] degrees, got {}", s.trim())) }
+    if (EPS_MIN_DEG..=EPS_MAX_DEG).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!(
+            "eps must be in [{EPS_MIN_DEG}, {EPS_MAX_DEG}] degrees (below {EPS_MIN_DEG} rounding spoils the certified bounds), got {}",
+            s.trim()
+        ))
+    }
 }
 
 fn parse_tol(s: &str) -> Result<f64, String> {

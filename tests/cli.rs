@@ -267,7 +267,7 @@ fn numeric_options_give_their_range_error_for_negative_values() {
         ("--samples", "samples must be in [2, 501], got -1"),
         ("--pixels", "pixels must be odd and in [3, 2001], got -1"),
         ("--threads", "-1 is not in 1..=1024"),
-        ("--eps", "eps must be in (0, 10] degrees, got -1"),
+        ("--eps", "eps must be in [0.001, 10] degrees"),
         ("--theta-max", "theta-max must be in (0, 180) degrees, got -1"),
         ("--color-max", "must be positive, got -1"),
     ] {
@@ -282,7 +282,7 @@ fn limits_are_named_and_numbers_quoted_as_given() {
     assert_usage_error(&["--sigma", "1e-300"], "torsion 1e-300 is not a whole number of degrees");
     assert_usage_error(&["--pixels", "2.5"], "pixels 2.5 is not a whole number");
     // Every one of these is out of range, so nothing runs; the message quotes the text.
-    for option in ["--sigma", "--pixels", "--samples", "--tol"] {
+    for option in ["--sigma", "--eps", "--pixels", "--samples", "--tol"] {
         for value in ["1e-300", "1e300", "-1e300"] {
             let out = rotacc().args([option, value]).assert().code(2).get_output().clone();
             let err = String::from_utf8(out.stderr).unwrap();
@@ -426,5 +426,74 @@ fn random_argument_lists_never_panic_and_errors_are_one_line() {
             },
         });
         assert!(checked.is_ok(), "panic for {args:?}");
+    }
+}
+
+#[test]
+fn eps_is_accepted_from_its_lower_limit_and_refused_below() {
+    use rotacc::cli::EPS_MIN_DEG;
+    let below = f64::from_bits(EPS_MIN_DEG.to_bits() - 1);
+    for value in [format!("{below:e}"), "1e-20".into(), "5e-324".into(), "0".into()] {
+        assert_usage_error(&["--eps", &value], "eps must be in [0.001, 10] degrees");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    rotacc()
+        .args(["--no-file", "-q", "--sigma", "0", "--pixels", "5", "--eps", &format!("{EPS_MIN_DEG:e}")])
+        .args(["--summary", sum.to_str().unwrap()])
+        .assert()
+        .success();
+    assert_eq!(summary(&sum)["parameters"]["eps_deg"], EPS_MIN_DEG);
+}
+
+/// The maxima of one slice at `eps_deg` on a 21 x 21 raster of the default disc.
+fn slice_at(eps_deg: f64, sigma_deg: i64, method: &dyn rotacc::sweep::Maximizer) -> Vec<rotacc::sweep::Pixel> {
+    use rotacc::sweep::{Raster, SweepParams, sweep_slice};
+    let params = SweepParams {
+        sigmas_deg: vec![sigma_deg],
+        raster: Raster { pixels: 21, theta_max: 90f64.to_radians() },
+        eps: eps_deg.to_radians(),
+        mode: rotacc::agile_eye::WorkingMode::HOME,
+    };
+    sweep_slice(&params, sigma_deg, method, &|_| {}).pixels
+}
+
+/// At the smallest eps accepted the results are accurate: the certified upper bounds are
+/// never below sampled values (at 1e-6 deg they are, at a few pixels per slice), and the
+/// amplification max / eps matches that at eps = 1e-6 deg, where rounding is small, to within
+/// its genuine change with eps (at most 0.71 eps_deg relative, measured at sigma = 0 and 60
+/// deg; rounding adds about 1.5e-14 deg / eps, more than that bound below 1e-7 deg).
+#[test]
+fn at_the_lower_eps_limit_bounds_hold_and_the_amplification_is_accurate() {
+    use rotacc::cli::EPS_MIN_DEG;
+    use rotacc::sweep::{Certified, Corners, Grid, Pixel};
+    let certified = Certified { tol: 1e-4, budget: 256 };
+    for sigma in [0, 60, 120] {
+        let bounds = slice_at(EPS_MIN_DEG, sigma, &certified);
+        let samples = slice_at(EPS_MIN_DEG, sigma, &Grid { samples: 7 });
+        for (i, (b, s)) in bounds.iter().zip(&samples).enumerate() {
+            if let (Pixel::Valid(b), Pixel::Valid(s)) = (b, s)
+                && b.certified == Some(true)
+            {
+                assert!(s.alpha.value <= b.alpha.upper.unwrap(), "sigma {sigma} pixel {i}: alpha above its bound");
+                assert!(s.beta.value <= b.beta.upper.unwrap(), "sigma {sigma} pixel {i}: beta above its bound");
+            }
+        }
+    }
+    let (reference_deg, slope) = (1e-6, 1.0);
+    for sigma in [0, 60] {
+        let at_limit = slice_at(EPS_MIN_DEG, sigma, &Corners);
+        let reference = slice_at(reference_deg, sigma, &Corners);
+        let mut compared = 0;
+        for (a, r) in at_limit.iter().zip(&reference) {
+            if let (Pixel::Valid(a), Pixel::Valid(r)) = (a, r) {
+                for (x, y) in [(a.alpha.value, r.alpha.value), (a.beta.value, r.beta.value)] {
+                    let (x, y) = (x / EPS_MIN_DEG.to_radians(), y / reference_deg.to_radians());
+                    assert!(((x - y) / y).abs() <= slope * EPS_MIN_DEG, "sigma {sigma}: amplification {x} against {y}");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 300, "{compared} pixels compared");
     }
 }
