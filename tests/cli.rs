@@ -280,6 +280,7 @@ fn limits_are_named_and_numbers_quoted_as_given() {
     assert_usage_error(&["--sigma", "1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
     assert_usage_error(&["--sigma", "0:1:1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
     assert_usage_error(&["--sigma", "1e-300"], "torsion 1e-300 is not a whole number of degrees");
+    assert_usage_error(&["--sigma", "0:1:721"], "has 722 slices, more than 721");
     assert_usage_error(&["--pixels", "2.5"], "pixels 2.5 is not a whole number");
     // Every one of these is out of range, so nothing runs; the message quotes the text.
     for option in ["--sigma", "--eps", "--pixels", "--samples", "--tol"] {
