@@ -61,12 +61,14 @@ fn pose_text_report() {
     assert!(text.contains("inverse kinematics") && text.contains("<- this pose") && text.contains("det A"));
 }
 
-fn assert_usage_error(args: &[&str], needle: &str) {
+/// Asserts exit status 2, one line on stderr holding `needle`, nothing on stdout; the line.
+fn assert_usage_error(args: &[&str], needle: &str) -> String {
     let out = rotacc().args(args).assert().code(2).get_output().clone();
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.trim_end().lines().count(), 1, "one line for {args:?}: {err}");
     assert!(err.contains(needle), "{args:?}: {err}");
     assert!(out.stdout.is_empty());
+    err
 }
 
 #[test]
@@ -226,4 +228,273 @@ fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
     assert_eq!(status.code(), Some(130));
     assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
     assert!(!partial(), "a partial file was left behind");
+}
+
+#[test]
+fn pose_reduces_huge_angles_exactly_in_degrees() {
+    let without_tt = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("tt_deg");
+        v
+    };
+    let reduced = without_tt(pose_json(&["--tt=280,90,280"]));
+    assert_eq!(without_tt(pose_json(&["--tt=1e17,90,1e17"])), reduced);
+    assert_eq!(without_tt(pose_json(&["--tt=-80,90,-80"])), reduced);
+    assert_eq!(without_tt(pose_json(&["--tt=-1e17,90,-1e17"])), without_tt(pose_json(&["--tt=80,90,80"])));
+    // The angles are stated as given.
+    assert_eq!(pose_json(&["--tt=1e17,90,1e17"])["tt_deg"], serde_json::json!([1e17, 90.0, 1e17]));
+}
+
+#[test]
+fn clap_errors_keep_their_whole_message_on_one_line() {
+    for (args, needle) in [
+        (vec!["pose"], "not provided: --tt <PHI,THETA,SIGMA>"),
+        (vec!["--method", "GRID"], "[possible values: grid, corners, certified]"),
+        (vec!["--sigm", "0"], "tip: a similar argument exists: '--sigma'"),
+        (vec!["swep"], "tip: a similar subcommand exists: 'sweep'"),
+        // A value holding line breaks still gives one line.
+        (vec!["--method", "a\n\nb\r\nc"], r"invalid value 'a\n\nb\r\nc' for '--method <METHOD>' [possible values"),
+    ] {
+        let err = assert_usage_error(&args, needle);
+        assert!(!err.contains("Usage: rotacc") && !err.contains("try '--help'"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn numeric_options_give_their_range_error_for_negative_values() {
+    for (option, needle) in [
+        ("--tol", "tol must be in [1e-12, 1], got -1"),
+        ("--budget", "-1 is not in 1..=1000000"),
+        ("--samples", "samples must be in [2, 501], got -1"),
+        ("--pixels", "pixels must be odd and in [3, 2001], got -1"),
+        ("--threads", "-1 is not in 1..=1024"),
+        ("--eps", "eps must be in [0.001, 10] degrees"),
+        ("--theta-max", "theta-max must be in (0, 180) degrees, got -1"),
+        ("--color-max", "must be positive, got -1"),
+    ] {
+        assert_usage_error(&[option, "-1"], needle);
+    }
+}
+
+#[test]
+fn limits_are_named_and_numbers_quoted_as_given() {
+    assert_usage_error(&["--sigma", "1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
+    assert_usage_error(&["--sigma", "0:1:1e7"], "torsion 1e7 is outside [-1000000, 1000000] degrees");
+    assert_usage_error(&["--sigma", "1e-300"], "torsion 1e-300 is not a whole number of degrees");
+    assert_usage_error(&["--sigma", "0:1:721"], "has 722 slices, more than 721");
+    assert_usage_error(&["--pixels", "2.5"], "pixels 2.5 is not a whole number");
+    // Every one of these is out of range, so nothing runs; the message quotes the text.
+    for option in ["--sigma", "--eps", "--pixels", "--samples", "--tol"] {
+        for value in ["1e-300", "1e300", "-1e300"] {
+            let out = rotacc().args([option, value]).assert().code(2).get_output().clone();
+            let err = String::from_utf8(out.stderr).unwrap();
+            assert!(err.len() < 200 && err.contains(value), "{option} {value}: {err}");
+        }
+    }
+    assert_usage_error(&["pose", "--tt", "0,1e300,0"], "theta must be in [0, 180] degrees, got 1e300");
+}
+
+#[test]
+fn no_file_without_anywhere_for_the_results_is_refused_before_anything_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (vec!["--no-file", "-o", "x.rrd"], "'--no-file' cannot be used with '--output <FILE.rrd>'"),
+        (vec!["sweep", "--no-file", "--output=x.rrd", "--stdout"], "cannot be used with"),
+        (vec!["--no-file"], "--no-file leaves the results nowhere"),
+        (vec!["sweep", "--no-file", "-q", "--pixels", "3"], "--no-file leaves the results nowhere"),
+    ] {
+        let out = rotacc().current_dir(dir.path()).args(&args).assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle) && out.stdout.is_empty(), "{args:?}: {err}");
+    }
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "something was written");
+    // With a stream it runs, and writes nothing but the stream.
+    let out = rotacc()
+        .current_dir(dir.path())
+        .args(["--no-file", "--stdout", "-q", "--sigma", "0", "--pixels", "3", "--method", "corners"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(!out.stdout.is_empty());
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "a file was written");
+}
+
+/// Random argument lists, options and values chosen to provoke the edge cases: parsing never
+/// panics, every error renders as one line, and every accepted sweep is configured and every
+/// accepted pose reported without a panic (nothing is swept).
+#[test]
+fn random_argument_lists_never_panic_and_errors_are_one_line() {
+    use rand::{Rng, SeedableRng};
+    use rotacc::cli::{Cli, Command, one_line};
+    const OPTIONS: &[&str] = &[
+        "sweep",
+        "pose",
+        "--sigma",
+        "--theta-max",
+        "--pixels",
+        "--eps",
+        "--samples",
+        "--method",
+        "--tol",
+        "--budget",
+        "--mode",
+        "--compare",
+        "--threads",
+        "--summary",
+        "-o",
+        "--no-file",
+        "--spawn",
+        "--connect",
+        "--stdout",
+        "--recording-id",
+        "--color-max",
+        "-q",
+        "--tt",
+        "--json",
+        "--help",
+        "--sigm",
+    ];
+    const VALUES: &[&str] = &[
+        "-1",
+        "0",
+        "-0",
+        "1",
+        "2",
+        "3",
+        "181",
+        "2001",
+        "2003",
+        "0.5",
+        "1e-300",
+        "1e300",
+        "-1e300",
+        "5e-324",
+        "nan",
+        "-inf",
+        "0:30:120",
+        "0:0:0",
+        "120:-30:0",
+        "-1000000:1:-999281",
+        "1,1",
+        "-30,40,20",
+        "1e17,90,1e17",
+        "0,180,0",
+        "+++",
+        "all",
+        "++",
+        "-+-",
+        "grid",
+        "GRID",
+        "corners",
+        "",
+        " ",
+        "\n",
+        "a\n\nb",
+        "é",
+        "0.001",
+        "10",
+        "1e6",
+        "x.rrd",
+        "s.json",
+    ];
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    for _ in 0..3000 {
+        let mut args = vec!["rotacc".to_owned()];
+        for _ in 0..rng.random_range(1..=7) {
+            let (option, value) =
+                (OPTIONS[rng.random_range(0..OPTIONS.len())], VALUES[rng.random_range(0..VALUES.len())]);
+            match rng.random_range(0..4) {
+                0 => args.push(option.into()),
+                1 => args.push(value.into()),
+                2 => args.push(format!("{option}={value}")),
+                _ => args.extend([option.into(), value.into()]),
+            }
+        }
+        let checked = std::panic::catch_unwind(|| match Cli::try_parse_checked_from(&args) {
+            Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelp => {}
+            Err(e) => {
+                let line = one_line(e);
+                assert!(!line.contains(['\n', '\r']), "{args:?}: {line}");
+            }
+            Ok(cli) => match &cli.command {
+                Some(Command::Pose(p)) => {
+                    let report = rotacc::pose::PoseReport::new(p.tt, p.mode);
+                    let _ = (report.to_text(), serde_json::to_string(&report).unwrap());
+                }
+                Some(Command::Sweep(s)) => drop(rotacc::options::SweepOptions::from_cli_arguments(s)),
+                None => drop(rotacc::options::SweepOptions::from_cli_arguments(&cli.sweep)),
+            },
+        });
+        assert!(checked.is_ok(), "panic for {args:?}");
+    }
+}
+
+#[test]
+fn eps_is_accepted_from_its_lower_limit_and_refused_below() {
+    use rotacc::cli::EPS_MIN_DEG;
+    let below = f64::from_bits(EPS_MIN_DEG.to_bits() - 1);
+    for value in [format!("{below:e}"), "1e-20".into(), "5e-324".into(), "0".into()] {
+        assert_usage_error(&["--eps", &value], "eps must be in [0.001, 10] degrees");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    rotacc()
+        .args(["--no-file", "-q", "--sigma", "0", "--pixels", "5", "--eps", &format!("{EPS_MIN_DEG:e}")])
+        .args(["--summary", sum.to_str().unwrap()])
+        .assert()
+        .success();
+    assert_eq!(summary(&sum)["parameters"]["eps_deg"], EPS_MIN_DEG);
+}
+
+/// The maxima of one slice at `eps_deg` on a 21 x 21 raster of the default disc.
+fn slice_at(eps_deg: f64, sigma_deg: i64, method: &dyn rotacc::sweep::Maximizer) -> Vec<rotacc::sweep::Pixel> {
+    use rotacc::sweep::{Raster, SweepParams, sweep_slice};
+    let params = SweepParams {
+        sigmas_deg: vec![sigma_deg],
+        raster: Raster { pixels: 21, theta_max: 90f64.to_radians() },
+        eps: eps_deg.to_radians(),
+        mode: rotacc::agile_eye::WorkingMode::HOME,
+    };
+    sweep_slice(&params, sigma_deg, method, &|_| {}).pixels
+}
+
+/// At the smallest eps accepted the results are accurate: the certified upper bounds are
+/// never below sampled values (at 1e-6 deg they are, at a few pixels per slice), and the
+/// amplification max / eps matches that at eps = 1e-6 deg, where rounding is small, to within
+/// its genuine change with eps (at most 0.71 eps_deg relative, measured at sigma = 0 and 60
+/// deg; rounding adds about 1.5e-14 deg / eps, more than that bound below 1e-7 deg).
+#[test]
+fn at_the_lower_eps_limit_bounds_hold_and_the_amplification_is_accurate() {
+    use rotacc::cli::EPS_MIN_DEG;
+    use rotacc::sweep::{Certified, Corners, Grid, Pixel};
+    let certified = Certified { tol: 1e-4, budget: 256 };
+    for sigma in [0, 60, 120] {
+        let bounds = slice_at(EPS_MIN_DEG, sigma, &certified);
+        let samples = slice_at(EPS_MIN_DEG, sigma, &Grid { samples: 7 });
+        for (i, (b, s)) in bounds.iter().zip(&samples).enumerate() {
+            if let (Pixel::Valid(b), Pixel::Valid(s)) = (b, s)
+                && b.certified == Some(true)
+            {
+                assert!(s.alpha.value <= b.alpha.upper.unwrap(), "sigma {sigma} pixel {i}: alpha above its bound");
+                assert!(s.beta.value <= b.beta.upper.unwrap(), "sigma {sigma} pixel {i}: beta above its bound");
+            }
+        }
+    }
+    let (reference_deg, slope) = (1e-6, 1.0);
+    for sigma in [0, 60] {
+        let at_limit = slice_at(EPS_MIN_DEG, sigma, &Corners);
+        let reference = slice_at(reference_deg, sigma, &Corners);
+        let mut compared = 0;
+        for (a, r) in at_limit.iter().zip(&reference) {
+            if let (Pixel::Valid(a), Pixel::Valid(r)) = (a, r) {
+                for (x, y) in [(a.alpha.value, r.alpha.value), (a.beta.value, r.beta.value)] {
+                    let (x, y) = (x / EPS_MIN_DEG.to_radians(), y / reference_deg.to_radians());
+                    assert!(((x - y) / y).abs() <= slope * EPS_MIN_DEG, "sigma {sigma}: amplification {x} against {y}");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 300, "{compared} pixels compared");
+    }
 }
