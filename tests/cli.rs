@@ -162,6 +162,49 @@ fn sweep_summary_has_the_documented_schema() {
         assert!(s["wall_s"].as_f64().unwrap() >= 0.0);
     }
     assert_eq!(slices[2]["sigma_deg"], 120.0);
+    // A sampling method proves nothing: its worst pixels carry no status of their own.
+    for key in ["certified", "upper_deg"] {
+        assert!(slices[0]["worst_alpha"].get(key).is_none(), "{key}");
+    }
+    assert!(slices[0].get("worst_certified").is_none());
+}
+
+#[test]
+fn headline_figures_carry_their_status() {
+    let tol = 1e-4;
+    // At sigma = 0 the worst pixel of the 21 x 21 map is next to a singularity and uncertified;
+    // at 30 every pixel is certified.
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    let out = rotacc()
+        .args(["--no-file", "--sigma", "0,30", "--pixels", "21", "--summary", sum.to_str().unwrap()])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = summary(&sum);
+    let (open, closed) = (&v["slices"][0], &v["slices"][1]);
+    for key in ["alpha", "beta"] {
+        let (worst, best_proven) = (&open[format!("worst_{key}")], &open["worst_certified"][key]);
+        assert_eq!(worst["certified"], false, "{key}");
+        assert!(worst.get("upper_deg").is_some(), "{key}: an unbounded pixel's bound is null, not absent");
+        assert_eq!(best_proven["certified"], true);
+        let (value, proven) = (worst["value_deg"].as_f64().unwrap(), best_proven["value_deg"].as_f64().unwrap());
+        assert!(proven < value, "{key}: {proven} against {value}");
+        let upper = best_proven["upper_deg"].as_f64().unwrap();
+        assert!(upper >= proven && upper <= proven * (1.0 + tol) * (1.0 + 1e-12), "{key}: {upper} {proven}");
+        let worst = &closed[format!("worst_{key}")];
+        assert_eq!(worst["certified"], true, "{key}");
+        assert_eq!(closed["worst_certified"][key], *worst, "{key}: the worst pixel is the worst certified one");
+    }
+    let report = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = report.lines().collect();
+    let (first, second) = (lines.iter().position(|l| l.starts_with("σ =    0°")).unwrap(), lines.len() - 1);
+    assert!(first > 0 && report.contains("max certified: proven to within --tol"), "no legend: {report}");
+    let proven = open["worst_certified"]["alpha"]["value_deg"].as_f64().unwrap();
+    assert!(lines[first].contains(&format!("uncertified (certified max {proven:.4}°)")), "{}", lines[first]);
+    assert!(lines[second].contains("α_max: max 0.2371° certified"), "{}", lines[second]);
 }
 
 #[test]

@@ -141,7 +141,7 @@ fn print_report(outputs: &Outputs, slices: &[SliceSummary]) {
     }
     let mut out: Box<dyn Write> =
         if outputs.stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
-    let report: String = slices.iter().map(SliceSummary::report_line).collect();
+    let report = summary::report(slices);
     let _ = out.write_all(report.as_bytes());
     if let Some(path) = &outputs.recording {
         let _ = writeln!(out, "wrote {}", path.display());

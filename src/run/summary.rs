@@ -2,6 +2,7 @@
 
 use crate::options::Parameters;
 use crate::sweep::SliceStats;
+use crate::sweep::stats::{Distribution, Worst};
 use serde::Serialize;
 
 /// One slice of the summary.
@@ -19,18 +20,48 @@ pub struct Summary {
     pub slices: Vec<SliceSummary>,
 }
 
+/// The report's legend, printed above its lines.
+const REPORT_HEADER: &str = "\
+α_max, β_max: the largest tilt and torsion of the camera axis over the joint-error box at each pixel; \
+max and mean over the valid pixels, degrees.
+  max certified: proven to within --tol; max uncertified: attained at a pixel whose gap was not closed \
+(a lower bound there), followed by the largest over the certified pixels; max sampled: the largest sampled value \
+(grid, corners).
+  singular: pixels without a value; uncertified: valid pixels whose gap was not closed; argmax inside: share of \
+the pixels whose maximum lies strictly inside the box; last, the slice's sweep time.
+";
+
+/// The text report: the legend, then one line per slice.
+pub fn report(slices: &[SliceSummary]) -> String {
+    std::iter::once(REPORT_HEADER.to_owned()).chain(slices.iter().map(SliceSummary::report_line)).collect()
+}
+
+/// A slice's largest value of one measure, with its status: `max` over the valid pixels,
+/// `worst` its pixel, `certified` the worst certified pixel (certifying methods).
+fn headline(max: &Distribution, worst: &Option<Worst>, certified: Option<&Option<Worst>>) -> String {
+    let status = match worst.map(|w| (w.certified, certified)) {
+        None => String::new(),
+        Some((None, _)) => " sampled".to_owned(),
+        Some((Some(true), _)) => " certified".to_owned(),
+        Some((Some(false), Some(Some(c)))) => format!(" uncertified (certified max {:.4}°)", c.value_deg),
+        Some((Some(false), _)) => " uncertified (no pixel certified)".to_owned(),
+    };
+    format!("max {:.4}°{status}", max.max)
+}
+
 impl SliceSummary {
     /// The slice's line of the text report.
     pub fn report_line(&self) -> String {
         let s = &self.stats;
         // Certified sweeps also count the pixels whose gap could not be closed.
         let uncertified = s.uncertified.map_or(String::new(), |u| format!("  uncertified {u:>5}"));
+        let certified = s.worst_certified.as_ref();
         format!(
-            "σ = {:>4}°  α_max: max {:.4}° mean {:.4}°  β_max: max {:.4}° mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
+            "σ = {:>4}°  α_max: {} mean {:.4}°  β_max: {} mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
             s.sigma_deg,
-            s.alpha_max_deg.max,
+            headline(&s.alpha_max_deg, &s.worst_alpha, certified.map(|c| &c.alpha)),
             s.alpha_max_deg.mean,
-            s.beta_max_deg.max,
+            headline(&s.beta_max_deg, &s.worst_beta, certified.map(|c| &c.beta)),
             s.beta_max_deg.mean,
             s.pixels.singular,
             100.0 * s.argmax.alpha.inside_fraction(),

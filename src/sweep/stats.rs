@@ -29,14 +29,43 @@ impl Distribution {
 pub struct Worst {
     /// Nominal T&T angles `[phi, theta, sigma]`, degrees.
     pub tt_deg: [f64; 3],
-    /// Pixel index `col + row * P`.
+    /// Pixel index `row * P + col`.
     pub pixel: usize,
-    /// The maximum, degrees.
+    /// The maximum, degrees: for a certifying method the attained lower bound.
     pub value_deg: f64,
     /// Joint offsets at which it is reached, degrees.
     pub joint_offsets_deg: [f64; 3],
-    /// Where in the box.
+    /// Where in the box those offsets lie. Where the pixel is not certified, the maximum
+    /// itself may lie elsewhere.
     pub location: &'static str,
+    /// Certifying methods only: whether the pixel's gap was closed, so that `value_deg` is
+    /// its maximum to within the tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub certified: Option<bool>,
+    /// Certifying methods only: the proven upper bound of the pixel's maximum, degrees;
+    /// infinite (JSON `null`) where the box could not be bounded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper_deg: Option<f64>,
+}
+
+impl Worst {
+    /// The maximum `e` at pixel `pixel` of `slice`, a valid pixel.
+    fn at(slice: &Slice, pixel: usize, e: &Extremum) -> Self {
+        let tt_deg = slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees();
+        let certified = match &slice.pixels[pixel] {
+            Pixel::Valid(m) => m.certified,
+            _ => None,
+        };
+        Worst {
+            tt_deg,
+            pixel,
+            value_deg: e.value.to_degrees(),
+            joint_offsets_deg: e.offsets.map(f64::to_degrees),
+            location: e.location.name(),
+            certified,
+            upper_deg: e.upper.map(f64::to_degrees),
+        }
+    }
 }
 
 /// Pixel counts.
@@ -91,6 +120,10 @@ pub struct SliceStats {
     /// `None` when no pixel is valid.
     pub worst_alpha: Option<Worst>,
     pub worst_beta: Option<Worst>,
+    /// Certifying methods only: the worst pixels among the certified ones (`None` for a
+    /// measure where no pixel is certified).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub worst_certified: Option<ByMeasure<Option<Worst>>>,
     pub pixels: PixelCounts,
     pub argmax: ByMeasure<LocationCounts>,
     /// Direct-kinematics evaluations spent on the slice.
@@ -116,6 +149,8 @@ struct Tally {
     alphas_deg: Vec<f64>,
     betas_deg: Vec<f64>,
     worst: ByMeasure<Option<(usize, Extremum)>>,
+    /// The worst among the pixels a certifying method certified.
+    worst_certified: ByMeasure<Option<(usize, Extremum)>>,
     evaluations: u64,
     /// `Some` once a certifying method's pixel is seen.
     uncertified: Option<usize>,
@@ -151,6 +186,10 @@ impl Tally {
         };
         keep(&mut self.worst.alpha, &m.alpha);
         keep(&mut self.worst.beta, &m.beta);
+        if m.certified == Some(true) {
+            keep(&mut self.worst_certified.alpha, &m.alpha);
+            keep(&mut self.worst_certified.beta, &m.beta);
+        }
     }
 }
 
@@ -161,15 +200,7 @@ impl SliceStats {
         for (index, p) in slice.pixels.iter().enumerate() {
             t.add(index, p);
         }
-        let describe = |w: Option<(usize, Extremum)>| {
-            w.map(|(pixel, e)| Worst {
-                tt_deg: slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees(),
-                pixel,
-                value_deg: e.value.to_degrees(),
-                joint_offsets_deg: e.offsets.map(f64::to_degrees),
-                location: e.location.name(),
-            })
-        };
+        let describe = |w: Option<(usize, Extremum)>| w.map(|(pixel, e)| Worst::at(slice, pixel, &e));
         let gaps = &mut t.gaps;
         SliceStats {
             sigma_deg: slice.sigma_deg,
@@ -177,6 +208,10 @@ impl SliceStats {
             beta_max_deg: Distribution::of(&mut t.betas_deg),
             worst_alpha: describe(t.worst.alpha),
             worst_beta: describe(t.worst.beta),
+            worst_certified: t.uncertified.map(|_| ByMeasure {
+                alpha: describe(t.worst_certified.alpha),
+                beta: describe(t.worst_certified.beta),
+            }),
             pixels: t.counts,
             argmax: t.argmax,
             evaluations: t.evaluations,
