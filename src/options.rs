@@ -72,6 +72,8 @@ pub struct Parameters {
     pub tol: Option<f64>,
     pub budget: Option<u32>,
     pub mode: String,
+    /// `--compare`.
+    pub compare: bool,
     pub threads: usize,
 }
 
@@ -93,6 +95,7 @@ impl Parameters {
             tol,
             budget,
             mode: args.mode.to_string(),
+            compare: args.compare,
             threads,
         }
     }

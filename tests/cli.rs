@@ -167,6 +167,27 @@ fn sweep_summary_has_the_documented_schema() {
         assert!(slices[0]["worst_alpha"].get(key).is_none(), "{key}");
     }
     assert!(slices[0].get("worst_certified").is_none());
+    assert_eq!(v["parameters"]["compare"], false);
+}
+
+/// Runs a quiet sweep with `args` and `--summary`; its summary.
+fn sweep_summary(args: &[&str]) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    rotacc().args(["sweep", "--quiet"]).args(args).args(["--summary", sum.to_str().unwrap()]).assert().success();
+    summary(&sum)
+}
+
+#[test]
+fn torsions_are_written_as_the_whole_numbers_they_are() {
+    // sigma = 30 deg, through radians and back, is 29.999999999999996.
+    let v = sweep_summary(&["--no-file", "--sigma", "30", "--pixels", "11", "--method", "corners"]);
+    let s = &v["slices"][0];
+    assert!(s["sigma_deg"].is_i64() && s["sigma_deg"] == 30, "{}", s["sigma_deg"]);
+    for key in ["worst_alpha", "worst_beta"] {
+        let sigma = &s[key]["tt_deg"][2];
+        assert!(sigma.is_i64() && *sigma == 30, "{key}: {sigma}");
+    }
 }
 
 #[test]
@@ -205,6 +226,36 @@ fn headline_figures_carry_their_status() {
     let proven = open["worst_certified"]["alpha"]["value_deg"].as_f64().unwrap();
     assert!(lines[first].contains(&format!("uncertified (certified max {proven:.4}°)")), "{}", lines[first]);
     assert!(lines[second].contains("α_max: max 0.2371° certified"), "{}", lines[second]);
+}
+
+#[test]
+fn the_summary_holds_the_comparison_and_the_modes_without_a_recording() {
+    let v = sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "11", "--compare", "--mode", "all"]);
+    assert_eq!(v["parameters"]["compare"], true);
+    let s = &v["slices"][0];
+    let c = &s["compare"];
+    let compared = c["pixels"].as_u64().unwrap();
+    assert!(compared > 0 && compared <= s["pixels"]["valid"].as_u64().unwrap());
+    for conv in ["zyx", "zyz"] {
+        let angles = c["euler"][conv].as_array().unwrap();
+        assert_eq!(angles.len(), 3, "{conv}");
+        for a in angles {
+            for frame in ["robot_base", "tt_base"] {
+                assert!(a["max_deg"][frame].as_f64().unwrap() > 0.0, "{conv} {frame}");
+            }
+            assert!(a["largest_change"].as_f64().unwrap() >= 0.0 && a["pixels_changing"].is_u64());
+        }
+    }
+    assert!(c["pair_change"].as_f64().unwrap() < 1e-6, "the pair does not depend on the frame");
+    assert!(c["rotation_angle_max_deg"].as_f64().unwrap() > 0.0);
+    assert!((0.0..=1.0).contains(&c["mean_tilt_share"].as_f64().unwrap()));
+    let m = &s["modes"];
+    assert!(m["largest_difference"].as_f64().unwrap() < 1e-5, "the modes' maps are one map");
+    let sym = &m["symmetry"];
+    assert!(sym["poses"].as_u64().unwrap() > 0);
+    for key in ["turned", "across_modes", "mirror", "mirror_slice"] {
+        assert!(sym[key].as_f64().unwrap() >= 0.0, "{key}");
+    }
 }
 
 #[test]
@@ -269,4 +320,28 @@ fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
     assert_eq!(status.code(), Some(130));
     assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
     assert!(!partial(), "a partial file was left behind");
+}
+
+#[test]
+fn the_readme_names_every_key_of_the_summary() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let section = readme.split("### The summary").nth(1).unwrap().split("\n### ").next().unwrap();
+    let words: std::collections::BTreeSet<&str> =
+        section.split(|c: char| !(c.is_alphanumeric() || c == '_')).filter(|w| !w.is_empty()).collect();
+    fn keys(v: &Value, out: &mut std::collections::BTreeSet<String>) {
+        match v {
+            Value::Object(m) => m.iter().for_each(|(k, v)| {
+                out.insert(k.clone());
+                keys(v, out)
+            }),
+            Value::Array(a) => a.iter().for_each(|v| keys(v, out)),
+            _ => {}
+        }
+    }
+    let mut written = std::collections::BTreeSet::new();
+    keys(&sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "11", "--compare", "--mode", "all"]), &mut written);
+    keys(&sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "5", "--method", "grid"]), &mut written);
+    let missing: Vec<&String> = written.iter().filter(|k| !words.contains(k.as_str())).collect();
+    assert!(missing.is_empty(), "summary keys the README does not name: {missing:?}");
+    assert!(section.contains("`row * P + col`"), "the pixel index is documented");
 }

@@ -15,13 +15,13 @@ use crate::record::{self, Contents, Recording, Sinks};
 use crate::sweep::compare::compare_slice;
 use crate::sweep::modes::sweep_modes;
 use crate::sweep::worst_pose::worst_pose;
-use crate::sweep::{Maximizer, sweep_slice};
+use crate::sweep::{Maximizer, Slice, sweep_slice};
 use anyhow::{Context, Result};
 use progress::Progress;
 use staged::{Staged, write_atomic};
 use std::io::Write;
 use std::time::Instant;
-use summary::{SliceSummary, Summary};
+use summary::{CompareFigures, ModesFigures, SliceSummary, Summary};
 
 /// Runs the command of `cli` (`sweep` when none is given).
 pub fn run(cli: &Cli) -> Result<()> {
@@ -107,7 +107,7 @@ struct SliceRun<'a> {
 }
 
 impl SliceRun<'_> {
-    /// Sweeps the slice `sigma_deg` and records it with what else was asked for; its
+    /// Sweeps the slice `sigma_deg`, computes what else was asked for and records it; its
     /// summary, timed on the sweep alone.
     fn run(&self, sigma_deg: i64) -> Result<SliceSummary> {
         let o = self.options;
@@ -119,18 +119,33 @@ impl SliceRun<'_> {
         if let Some(rec) = self.recording {
             let pose = stats.worst_alpha.as_ref().and_then(|w| worst_pose(&slice, w, o.sweep.mode));
             record::log_slice(rec, &o.scales, &slice, &stats, pose.as_ref())?;
-            if o.compare {
-                let cmp = self.pool.install(|| compare_slice(&o.sweep, sigma_deg, &slice.pixels));
-                record::log_compare(rec, &o.scales, &cmp, &cmp.summary())?;
-            }
-            if o.all_modes {
-                let modes = self.pool.install(|| sweep_modes(&o.sweep, &slice, self.method));
-                record::log_modes(rec, &o.scales, &modes)?;
-            }
+        }
+        let compare = o.compare.then(|| self.compare(&slice)).transpose()?;
+        let modes = o.all_modes.then(|| self.modes(&slice)).transpose()?;
+        if let Some(rec) = self.recording {
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             rec.flush()?;
         }
-        Ok(SliceSummary { stats, wall_s })
+        Ok(SliceSummary { stats, wall_s, compare, modes })
+    }
+
+    /// `--compare` on `slice`, recorded if there is a recording; its figures.
+    fn compare(&self, slice: &Slice) -> Result<CompareFigures> {
+        let cmp = self.pool.install(|| compare_slice(&self.options.sweep, slice.sigma_deg, &slice.pixels));
+        let summary = cmp.summary();
+        if let Some(rec) = self.recording {
+            record::log_compare(rec, &self.options.scales, &cmp, &summary)?;
+        }
+        Ok(CompareFigures::from(&summary))
+    }
+
+    /// `--mode all` on `slice`, recorded if there is a recording; its figures.
+    fn modes(&self, slice: &Slice) -> Result<ModesFigures> {
+        let modes = self.pool.install(|| sweep_modes(&self.options.sweep, slice, self.method));
+        if let Some(rec) = self.recording {
+            record::log_modes(rec, &self.options.scales, &modes)?;
+        }
+        Ok(ModesFigures::from(&modes))
     }
 }
 

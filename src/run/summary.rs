@@ -1,9 +1,14 @@
 //! What a sweep reports: the summary JSON and the text report, one line per slice.
 
+use crate::euler::Convention;
 use crate::options::Parameters;
 use crate::sweep::SliceStats;
+use crate::sweep::compare::{CompareSummary, FRAMES};
+use crate::sweep::modes::ModesSlice;
 use crate::sweep::stats::{Distribution, Worst};
+use crate::sweep::symmetry::SymmetryCheck;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// One slice of the summary.
 #[derive(Debug, Serialize)]
@@ -11,6 +16,12 @@ pub struct SliceSummary {
     #[serde(flatten)]
     pub stats: SliceStats,
     pub wall_s: f64,
+    /// `--compare`: the comparison's figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareFigures>,
+    /// `--mode all`: how the working modes' maps differ, and the symmetry checks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<ModesFigures>,
 }
 
 /// The summary JSON: `{"parameters": ..., "slices": [...]}`.
@@ -18,6 +29,66 @@ pub struct SliceSummary {
 pub struct Summary {
     pub parameters: Parameters,
     pub slices: Vec<SliceSummary>,
+}
+
+/// One Euler angle's figures in the summary.
+#[derive(Debug, Serialize)]
+pub struct EulerFigures {
+    /// Largest error over the pixels in each base frame (`robot_base`, `tt_base`), degrees.
+    pub max_deg: BTreeMap<&'static str, f64>,
+    /// Largest relative change of a pixel's error between the frames.
+    pub largest_change: f64,
+    /// Pixels whose error changes by more than 10 % between the frames.
+    pub pixels_changing: usize,
+}
+
+/// The comparison of a slice in the summary, degrees (the figures of `compare/notes`).
+#[derive(Debug, Serialize)]
+pub struct CompareFigures {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Per convention (`zyx`, `zyz`), its angles 1 to 3.
+    pub euler: BTreeMap<&'static str, Vec<EulerFigures>>,
+    /// Largest relative difference between the error pair computed in either frame.
+    pub pair_change: f64,
+    pub rotation_angle_max_deg: f64,
+    /// Mean over the pixels of alpha^2 / (alpha^2 + beta^2) at the largest rotation angle.
+    pub mean_tilt_share: f64,
+}
+
+impl From<&CompareSummary> for CompareFigures {
+    fn from(c: &CompareSummary) -> Self {
+        let angle = |e: &crate::sweep::compare::EulerAngleSummary| EulerFigures {
+            max_deg: FRAMES.iter().zip(e.max).map(|(f, m)| (*f, m.to_degrees())).collect(),
+            largest_change: e.largest_change,
+            pixels_changing: e.pixels_changing,
+        };
+        CompareFigures {
+            pixels: c.pixels,
+            euler: Convention::ALL
+                .iter()
+                .zip(&c.euler)
+                .map(|(conv, a)| (conv.name(), a.iter().map(angle).collect()))
+                .collect(),
+            pair_change: c.pair_change,
+            rotation_angle_max_deg: c.rotation_angle_max.to_degrees(),
+            mean_tilt_share: c.mean_tilt_share,
+        }
+    }
+}
+
+/// `--mode all` of a slice in the summary (the figures of `modes/notes`).
+#[derive(Debug, Serialize)]
+pub struct ModesFigures {
+    /// Largest relative difference between a mode's map and the main one, alpha and beta alike.
+    pub largest_difference: f64,
+    pub symmetry: SymmetryCheck,
+}
+
+impl From<&ModesSlice> for ModesFigures {
+    fn from(m: &ModesSlice) -> Self {
+        ModesFigures { largest_difference: m.largest_difference, symmetry: m.symmetry }
+    }
 }
 
 /// The report's legend, printed above its lines.

@@ -27,7 +27,9 @@ impl Distribution {
 /// The worst pixel of one measure.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Worst {
-    /// Nominal T&T angles `[phi, theta, sigma]`, degrees.
+    /// Nominal T&T angles `[phi, theta, sigma]`, degrees; sigma is the slice's key, whole
+    /// degrees exactly, and is written as an integer.
+    #[serde(serialize_with = "tt_with_whole_sigma")]
     pub tt_deg: [f64; 3],
     /// Pixel index `row * P + col`.
     pub pixel: usize,
@@ -51,13 +53,14 @@ pub struct Worst {
 impl Worst {
     /// The maximum `e` at pixel `pixel` of `slice`, a valid pixel.
     fn at(slice: &Slice, pixel: usize, e: &Extremum) -> Self {
-        let tt_deg = slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees();
+        let [phi, theta, _] = slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees();
         let certified = match &slice.pixels[pixel] {
             Pixel::Valid(m) => m.certified,
             _ => None,
         };
         Worst {
-            tt_deg,
+            // The slice's own key: the radians' round trip would give 29.999999999999996.
+            tt_deg: [phi, theta, slice.sigma_deg as f64],
             pixel,
             value_deg: e.value.to_degrees(),
             joint_offsets_deg: e.offsets.map(f64::to_degrees),
@@ -66,6 +69,11 @@ impl Worst {
             upper_deg: e.upper.map(f64::to_degrees),
         }
     }
+}
+
+/// `[phi, theta, sigma]` with sigma, whole degrees by construction, as an integer.
+fn tt_with_whole_sigma<S: serde::Serializer>(tt: &[f64; 3], s: S) -> Result<S::Ok, S::Error> {
+    (tt[0], tt[1], tt[2] as i64).serialize(s)
 }
 
 /// Pixel counts.
@@ -112,8 +120,7 @@ pub struct ByMeasure<T> {
 /// Everything the summary reports of one slice.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SliceStats {
-    /// The slice's torsion, whole degrees (written as a JSON number with a fraction, `120.0`).
-    #[serde(serialize_with = "as_float")]
+    /// The slice's torsion, whole degrees (a JSON integer).
     pub sigma_deg: i64,
     pub alpha_max_deg: Distribution,
     pub beta_max_deg: Distribution,
@@ -135,10 +142,6 @@ pub struct SliceStats {
     /// Certifying methods only: the relative gaps `(upper - lower) / lower` over the valid pixels.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gap: Option<ByMeasure<Distribution>>,
-}
-
-fn as_float<S: serde::Serializer>(x: &i64, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_f64(*x as f64)
 }
 
 /// The running counts and values of a slice's pixels, in index order.

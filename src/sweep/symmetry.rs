@@ -21,7 +21,7 @@ use std::f64::consts::PI;
 
 /// Largest relative differences in alpha_max or beta_max between poses that a symmetry
 /// would relate.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct SymmetryCheck {
     /// `map(m, phi + 120 deg)` against `map(m, phi)`.
     pub turned: f64,
