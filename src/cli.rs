@@ -101,6 +101,9 @@ pub struct SweepArgs {
     /// Also write the per-slice statistics as one JSON object to FILE.
     #[arg(long, value_name = "FILE.json")]
     pub summary: Option<PathBuf>,
+    /// Also write every pixel of every slice as a Parquet table to FILE (README: "Parquet export").
+    #[arg(long, value_name = "FILE.parquet")]
+    pub export: Option<PathBuf>,
     /// The recording to write.
     #[arg(short, long, default_value = "agile_eye.rrd", value_name = "FILE.rrd")]
     pub output: PathBuf,

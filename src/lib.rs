@@ -12,6 +12,7 @@ pub mod agile_eye;
 pub mod cli;
 pub mod error;
 pub mod euler;
+pub mod export;
 pub mod options;
 pub mod pose;
 pub mod record;

@@ -54,6 +54,8 @@ pub struct Outputs {
     pub recording_id: String,
     /// The summary JSON.
     pub summary: Option<PathBuf>,
+    /// The Parquet table of every pixel.
+    pub export: Option<PathBuf>,
     /// No progress bar and no report.
     pub quiet: bool,
 }
@@ -154,6 +156,7 @@ impl SweepOptions {
             stdout: args.stdout,
             recording_id: args.recording_id.clone().unwrap_or_else(|| parameters.recording_id()),
             summary: args.summary.clone(),
+            export: args.export.clone(),
             quiet: args.quiet,
         };
         SweepOptions {

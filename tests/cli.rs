@@ -1,5 +1,6 @@
-//! The command line, run as a user would: `rotacc pose`, `rotacc sweep --summary`, bad
-//! input (exit status 2, one line on stderr, nothing written).
+//! The command line, run as a user would: `rotacc pose`, `rotacc sweep --summary` and
+//! `--export` (read back with the `parquet` crate), bad input (exit status 2, one line on
+//! stderr, nothing written).
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -282,14 +283,16 @@ fn a_failed_run_leaves_earlier_output_alone() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("keep.rrd");
     std::fs::write(&out, b"earlier").unwrap();
-    // The summary's directory does not exist: the run fails before writing anything.
+    // The summary's or the export's directory does not exist: the run fails before writing anything.
     let bad = dir.path().join("missing").join("s.json");
-    rotacc()
-        .args(["-q", "--pixels", "5", "--sigma", "0", "-o", out.to_str().unwrap(), "--summary", bad.to_str().unwrap()])
-        .assert()
-        .failure();
-    assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    for output in ["--summary", "--export"] {
+        rotacc()
+            .args(["-q", "--pixels", "5", "--sigma", "0", "-o", out.to_str().unwrap(), output, bad.to_str().unwrap()])
+            .assert()
+            .failure();
+        assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    }
 }
 
 #[test]
@@ -344,4 +347,123 @@ fn the_readme_names_every_key_of_the_summary() {
     let missing: Vec<&String> = written.iter().filter(|k| !words.contains(k.as_str())).collect();
     assert!(missing.is_empty(), "summary keys the README does not name: {missing:?}");
     assert!(section.contains("`row * P + col`"), "the pixel index is documented");
+}
+
+/// A Parquet file's record batches and its schema's metadata, read with the `parquet` crate.
+struct Table {
+    schema: arrow_schema::SchemaRef,
+    batches: Vec<arrow_array::RecordBatch>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Self {
+        let file = std::fs::File::open(path).unwrap();
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+        let schema = builder.schema().clone();
+        let reader = builder.build().unwrap();
+        Table { schema, batches: reader.map(Result::unwrap).collect() }
+    }
+
+    fn column<T>(&self, name: &str, f: impl Fn(&dyn arrow_array::Array) -> Vec<T>) -> Vec<T> {
+        self.batches
+            .iter()
+            .flat_map(|b| f(b.column_by_name(name).unwrap_or_else(|| panic!("no column {name}"))))
+            .collect()
+    }
+
+    fn f64s(&self, name: &str) -> Vec<Option<f64>> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_primitive::<arrow_array::types::Float64Type>().iter().collect())
+    }
+
+    fn i64s(&self, name: &str) -> Vec<i64> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_primitive::<arrow_array::types::Int64Type>().iter().map(Option::unwrap).collect())
+    }
+
+    fn strings(&self, name: &str) -> Vec<Option<String>> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_string::<i32>().iter().map(|s| s.map(str::to_owned)).collect())
+    }
+}
+
+#[test]
+fn the_export_holds_every_pixel_as_the_summary_counts_them() {
+    let (p, sigmas) = (21usize, [0i64, 30]);
+    let dir = tempfile::tempdir().unwrap();
+    let (sum, table) = (dir.path().join("s.json"), dir.path().join("t.parquet"));
+    rotacc()
+        .args(["-q", "--no-file", "--sigma", "0,30", "--pixels", "21"])
+        .args(["--summary", sum.to_str().unwrap(), "--export", table.to_str().unwrap()])
+        .assert()
+        .success();
+    let (v, t) = (summary(&sum), Table::read(&table));
+    let names: Vec<&str> = t.schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let documented: Vec<String> = rotacc::export::fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(names, documented);
+    let parameters: Value = serde_json::from_str(&t.schema.metadata()[rotacc::export::PARAMETERS_KEY]).unwrap();
+    assert_eq!(parameters, v["parameters"]);
+    let (sigma, row, col, pixel) = (t.i64s("sigma_deg"), t.i64s("row"), t.i64s("col"), t.i64s("pixel"));
+    assert_eq!(sigma.len(), sigmas.len() * p * p);
+    let (status, alpha, upper) = (t.strings("status"), t.f64s("alpha_deg"), t.f64s("alpha_upper_deg"));
+    let (phi, theta) = (t.f64s("phi_deg"), t.f64s("theta_deg"));
+    for (k, (&s, slice)) in sigmas.iter().zip(v["slices"].as_array().unwrap()).enumerate() {
+        let rows = k * p * p..(k + 1) * p * p;
+        let count = |what: &str| rows.clone().filter(|&i| status[i].as_deref() == Some(what)).count() as u64;
+        assert_eq!(count("outside"), slice["pixels"]["outside"].as_u64().unwrap());
+        assert_eq!(count("singular"), slice["pixels"]["singular"].as_u64().unwrap());
+        assert_eq!(count("uncertified"), slice["uncertified"].as_u64().unwrap());
+        assert_eq!(count("certified") + count("uncertified"), slice["pixels"]["valid"].as_u64().unwrap());
+        for (j, i) in rows.clone().enumerate() {
+            assert_eq!((sigma[i], pixel[i], row[i] * p as i64 + col[i]), (s, j as i64, j as i64), "row {i}");
+            assert_eq!(alpha[i].is_some(), matches!(status[i].as_deref(), Some("certified" | "uncertified")));
+            assert!(upper[i].is_none_or(|u| u >= alpha[i].unwrap()), "row {i}");
+        }
+        let max = rows.clone().filter_map(|i| alpha[i]).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(max, slice["alpha_max_deg"]["max"].as_f64().unwrap(), "the summary's maximum, to the bit");
+        let worst = &slice["worst_alpha"];
+        let i = rows.start + worst["pixel"].as_u64().unwrap() as usize;
+        assert_eq!((alpha[i], upper[i]), (worst["value_deg"].as_f64(), worst["upper_deg"].as_f64()));
+        assert_eq!((phi[i], theta[i]), (worst["tt_deg"][0].as_f64(), worst["tt_deg"][1].as_f64()));
+        assert_eq!(status[i].as_deref() == Some("certified"), worst["certified"] == true);
+        assert_eq!(t.strings("alpha_location")[i].as_deref(), worst["location"].as_str());
+        let offset = |n: usize| t.f64s(&format!("alpha_offset{n}_deg"))[i];
+        assert_eq!(
+            [offset(1), offset(2), offset(3)].map(Option::unwrap),
+            [0, 1, 2].map(|j| worst["joint_offsets_deg"][j].as_f64().unwrap())
+        );
+    }
+}
+
+#[test]
+fn a_sampling_methods_export_has_no_upper_bounds() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("t.parquet");
+    rotacc()
+        .args(["-q", "--no-file", "--sigma", "60", "--pixels", "5", "--method", "corners"])
+        .args(["--export", table.to_str().unwrap()])
+        .assert()
+        .success();
+    let t = Table::read(&table);
+    let status = t.strings("status");
+    assert!(status.iter().all(|s| matches!(s.as_deref(), Some("sampled" | "outside"))), "{status:?}");
+    assert!(t.f64s("beta_upper_deg").iter().all(Option::is_none));
+    assert_eq!(t.i64s("pixel"), (0..25).collect::<Vec<i64>>());
+    let names: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(names, ["t.parquet"], "no temporary file left behind");
+}
+
+#[test]
+fn the_readme_documents_the_export_schema_in_order() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let export = readme.split("### Parquet export").nth(1).expect("an export section");
+    let table = export.split("\n\n").find(|p| p.starts_with("| column")).expect("the schema table");
+    let documented: Vec<&str> = table
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .flat_map(|row| row.split('|').nth(1).unwrap().split('`').skip(1).step_by(2))
+        .collect();
+    let fields: Vec<String> = rotacc::export::fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(documented, fields, "the README's columns, in order");
 }

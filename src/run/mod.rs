@@ -2,6 +2,7 @@
 //! and `pose`. Only orchestration: the configuration is [`crate::options`], the
 //! computation [`crate::sweep`], the recording [`crate::record`].
 
+mod export_file;
 mod progress;
 pub mod staged;
 pub mod summary;
@@ -17,6 +18,7 @@ use crate::sweep::modes::sweep_modes;
 use crate::sweep::worst_pose::worst_pose;
 use crate::sweep::{Maximizer, Slice, sweep_slice};
 use anyhow::{Context, Result};
+use export_file::ExportFile;
 use progress::Progress;
 use staged::{Staged, write_atomic};
 use std::io::Write;
@@ -37,8 +39,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let options = SweepOptions::from_cli_arguments(args);
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().context("cannot start worker threads")?;
-    // Nothing is created before the summary's directory is known to exist.
-    if let Some(path) = &options.outputs.summary {
+    // Nothing is created before the summary's and the export's directories are known to exist.
+    for path in [&options.outputs.summary, &options.outputs.export].into_iter().flatten() {
         staged::target_dir(path)?;
     }
     let recording = RecordingOutput::open(&options)?;
@@ -55,10 +57,16 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         progress: &progress,
         recording: recording.as_ref().map(|r| &r.rec),
     };
-    let slices = options.sweep.sigmas_deg.iter().map(|&s| runner.run(s)).collect::<Result<Vec<_>>>()?;
+    let mut export =
+        options.outputs.export.as_deref().map(|p| ExportFile::create(p, &options.parameters)).transpose()?;
+    let slices =
+        options.sweep.sigmas_deg.iter().map(|&s| runner.run(s, export.as_mut())).collect::<Result<Vec<_>>>()?;
     progress.finish();
     if let Some(r) = recording {
         r.close()?;
+    }
+    if let Some(e) = export {
+        e.commit()?;
     }
     let summary = Summary { parameters: options.parameters.clone(), slices };
     if let Some(path) = &options.outputs.summary {
@@ -107,9 +115,9 @@ struct SliceRun<'a> {
 }
 
 impl SliceRun<'_> {
-    /// Sweeps the slice `sigma_deg`, computes what else was asked for and records it; its
-    /// summary, timed on the sweep alone.
-    fn run(&self, sigma_deg: i64) -> Result<SliceSummary> {
+    /// Sweeps the slice `sigma_deg`, computes what else was asked for, records and exports
+    /// it; its summary, timed on the sweep alone.
+    fn run(&self, sigma_deg: i64, export: Option<&mut ExportFile>) -> Result<SliceSummary> {
         let o = self.options;
         self.progress.message(format!("σ = {sigma_deg}°"));
         let start = Instant::now();
@@ -125,6 +133,9 @@ impl SliceRun<'_> {
         if let Some(rec) = self.recording {
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             rec.flush()?;
+        }
+        if let Some(e) = export {
+            e.write(&slice)?;
         }
         Ok(SliceSummary { stats, wall_s, compare, modes })
     }
