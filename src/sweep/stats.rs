@@ -127,8 +127,8 @@ pub struct SliceStats {
     /// `None` when no pixel is valid.
     pub worst_alpha: Option<Worst>,
     pub worst_beta: Option<Worst>,
-    /// Certifying methods only: the worst pixels among the certified ones (`None` for a
-    /// measure where no pixel is certified).
+    /// Certifying methods only: per measure, the worst of the certified pixels, whose values
+    /// are proven (`None` where no pixel is certified).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub worst_certified: Option<ByMeasure<Option<Worst>>>,
     pub pixels: PixelCounts,
