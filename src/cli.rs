@@ -55,9 +55,11 @@ impl Cli {
             Some(Command::Sweep(args)) => args,
             None => &self.sweep,
         };
-        let elsewhere = sweep.spawn || sweep.connect.is_some() || sweep.stdout || sweep.summary.is_some();
+        let elsewhere =
+            sweep.spawn || sweep.connect.is_some() || sweep.stdout || sweep.summary.is_some() || sweep.export.is_some();
         if sweep.no_file && !elsewhere {
-            let message = "--no-file leaves the results nowhere: add --spawn, --connect, --stdout or --summary";
+            let message =
+                "--no-file leaves the results nowhere: add --spawn, --connect, --stdout, --summary or --export";
             return Err(clap::Error::raw(ErrorKind::MissingRequiredArgument, message));
         }
         Ok(())
@@ -171,11 +173,14 @@ pub struct SweepArgs {
     /// Also write the per-slice statistics as one JSON object to FILE.
     #[arg(long, value_name = "FILE.json")]
     pub summary: Option<PathBuf>,
+    /// Also write every pixel of every slice as a Parquet table to FILE (README: "Parquet export").
+    #[arg(long, value_name = "FILE.parquet")]
+    pub export: Option<PathBuf>,
     /// The recording to write.
     #[arg(short, long, default_value = "agile_eye.rrd", value_name = "FILE.rrd")]
     pub output: PathBuf,
     /// Do not write the recording file. The results must go somewhere else (--spawn,
-    /// --connect, --stdout or --summary), and -o names no file.
+    /// --connect, --stdout, --summary or --export), and -o names no file.
     #[arg(long, conflicts_with = "output")]
     pub no_file: bool,
     /// Also stream to a new Rerun viewer started from PATH.

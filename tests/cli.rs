@@ -1,5 +1,6 @@
-//! The command line, run as a user would: `rotacc pose`, `rotacc sweep --summary`, bad
-//! input (exit status 2, one line on stderr, nothing written).
+//! The command line, run as a user would: `rotacc pose`, `rotacc sweep --summary` and
+//! `--export` (read back with the `parquet` crate), bad input (exit status 2, one line on
+//! stderr, nothing written).
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -164,6 +165,100 @@ fn sweep_summary_has_the_documented_schema() {
         assert!(s["wall_s"].as_f64().unwrap() >= 0.0);
     }
     assert_eq!(slices[2]["sigma_deg"], 120.0);
+    // A sampling method proves nothing: its worst pixels carry no status of their own.
+    for key in ["certified", "upper_deg"] {
+        assert!(slices[0]["worst_alpha"].get(key).is_none(), "{key}");
+    }
+    assert!(slices[0].get("worst_certified").is_none());
+    assert_eq!(v["parameters"]["compare"], false);
+}
+
+/// Runs a quiet sweep with `args` and `--summary`; its summary.
+fn sweep_summary(args: &[&str]) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    rotacc().args(["sweep", "--quiet"]).args(args).args(["--summary", sum.to_str().unwrap()]).assert().success();
+    summary(&sum)
+}
+
+#[test]
+fn torsions_are_written_as_the_whole_numbers_they_are() {
+    // sigma = 30 deg, through radians and back, is 29.999999999999996.
+    let v = sweep_summary(&["--no-file", "--sigma", "30", "--pixels", "11", "--method", "corners"]);
+    let s = &v["slices"][0];
+    assert!(s["sigma_deg"].is_i64() && s["sigma_deg"] == 30, "{}", s["sigma_deg"]);
+    for key in ["worst_alpha", "worst_beta"] {
+        let sigma = &s[key]["tt_deg"][2];
+        assert!(sigma.is_i64() && *sigma == 30, "{key}: {sigma}");
+    }
+}
+
+#[test]
+fn headline_figures_carry_their_status() {
+    let tol = 1e-4;
+    // At sigma = 0 the worst pixel of the 21 x 21 map is next to a singularity and uncertified;
+    // at 30 every pixel is certified.
+    let dir = tempfile::tempdir().unwrap();
+    let sum = dir.path().join("s.json");
+    let out = rotacc()
+        .args(["--no-file", "--sigma", "0,30", "--pixels", "21", "--summary", sum.to_str().unwrap()])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = summary(&sum);
+    let (open, closed) = (&v["slices"][0], &v["slices"][1]);
+    for key in ["alpha", "beta"] {
+        let (worst, best_proven) = (&open[format!("worst_{key}")], &open["worst_certified"][key]);
+        assert_eq!(worst["certified"], false, "{key}");
+        assert!(worst.get("upper_deg").is_some(), "{key}: an unbounded pixel's bound is null, not absent");
+        assert_eq!(best_proven["certified"], true);
+        let (value, proven) = (worst["value_deg"].as_f64().unwrap(), best_proven["value_deg"].as_f64().unwrap());
+        assert!(proven < value, "{key}: {proven} against {value}");
+        let upper = best_proven["upper_deg"].as_f64().unwrap();
+        assert!(upper >= proven && upper <= proven * (1.0 + tol) * (1.0 + 1e-12), "{key}: {upper} {proven}");
+        let worst = &closed[format!("worst_{key}")];
+        assert_eq!(worst["certified"], true, "{key}");
+        assert_eq!(closed["worst_certified"][key], *worst, "{key}: the worst pixel is the worst certified one");
+    }
+    let report = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = report.lines().collect();
+    let (first, second) = (lines.iter().position(|l| l.starts_with("σ =    0°")).unwrap(), lines.len() - 1);
+    assert!(first > 0 && report.contains("max certified: proven to within --tol"), "no legend: {report}");
+    let proven = open["worst_certified"]["alpha"]["value_deg"].as_f64().unwrap();
+    assert!(lines[first].contains(&format!("uncertified (certified max {proven:.4}°)")), "{}", lines[first]);
+    assert!(lines[second].contains("α_max: max 0.2371° certified"), "{}", lines[second]);
+}
+
+#[test]
+fn the_summary_holds_the_comparison_and_the_modes_without_a_recording() {
+    let v = sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "11", "--compare", "--mode", "all"]);
+    assert_eq!(v["parameters"]["compare"], true);
+    let s = &v["slices"][0];
+    let c = &s["compare"];
+    let compared = c["pixels"].as_u64().unwrap();
+    assert!(compared > 0 && compared <= s["pixels"]["valid"].as_u64().unwrap());
+    for conv in ["zyx", "zyz"] {
+        let angles = c["euler"][conv].as_array().unwrap();
+        assert_eq!(angles.len(), 3, "{conv}");
+        for a in angles {
+            for frame in ["robot_base", "tt_base"] {
+                assert!(a["max_deg"][frame].as_f64().unwrap() > 0.0, "{conv} {frame}");
+            }
+            assert!(a["largest_change"].as_f64().unwrap() >= 0.0 && a["pixels_changing"].is_u64());
+        }
+    }
+    assert!(c["pair_change"].as_f64().unwrap() < 1e-6, "the pair does not depend on the frame");
+    assert!(c["rotation_angle_max_deg"].as_f64().unwrap() > 0.0);
+    assert!((0.0..=1.0).contains(&c["mean_tilt_share"].as_f64().unwrap()));
+    let m = &s["modes"];
+    assert!(m["largest_difference"].as_f64().unwrap() < 1e-5, "the modes' maps are one map");
+    let sym = &m["symmetry"];
+    assert!(sym["poses"].as_u64().unwrap() > 0);
+    for key in ["turned", "across_modes", "mirror", "mirror_slice"] {
+        assert!(sym[key].as_f64().unwrap() >= 0.0, "{key}");
+    }
 }
 
 #[test]
@@ -190,14 +285,16 @@ fn a_failed_run_leaves_earlier_output_alone() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("keep.rrd");
     std::fs::write(&out, b"earlier").unwrap();
-    // The summary's directory does not exist: the run fails before writing anything.
+    // The summary's or the export's directory does not exist: the run fails before writing anything.
     let bad = dir.path().join("missing").join("s.json");
-    rotacc()
-        .args(["-q", "--pixels", "5", "--sigma", "0", "-o", out.to_str().unwrap(), "--summary", bad.to_str().unwrap()])
-        .assert()
-        .failure();
-    assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    for output in ["--summary", "--export"] {
+        rotacc()
+            .args(["-q", "--pixels", "5", "--sigma", "0", "-o", out.to_str().unwrap(), output, bad.to_str().unwrap()])
+            .assert()
+            .failure();
+        assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    }
 }
 
 #[test]
@@ -497,4 +594,147 @@ fn at_the_lower_eps_limit_bounds_hold_and_the_amplification_is_accurate() {
         }
         assert!(compared > 300, "{compared} pixels compared");
     }
+}
+
+#[test]
+fn the_readme_names_every_key_of_the_summary() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let section = readme.split("### The summary").nth(1).unwrap().split("\n### ").next().unwrap();
+    let words: std::collections::BTreeSet<&str> =
+        section.split(|c: char| !(c.is_alphanumeric() || c == '_')).filter(|w| !w.is_empty()).collect();
+    fn keys(v: &Value, out: &mut std::collections::BTreeSet<String>) {
+        match v {
+            Value::Object(m) => m.iter().for_each(|(k, v)| {
+                out.insert(k.clone());
+                keys(v, out)
+            }),
+            Value::Array(a) => a.iter().for_each(|v| keys(v, out)),
+            _ => {}
+        }
+    }
+    let mut written = std::collections::BTreeSet::new();
+    keys(&sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "11", "--compare", "--mode", "all"]), &mut written);
+    keys(&sweep_summary(&["--no-file", "--sigma", "0", "--pixels", "5", "--method", "grid"]), &mut written);
+    let missing: Vec<&String> = written.iter().filter(|k| !words.contains(k.as_str())).collect();
+    assert!(missing.is_empty(), "summary keys the README does not name: {missing:?}");
+    assert!(section.contains("`row * P + col`"), "the pixel index is documented");
+}
+
+/// A Parquet file's record batches and its schema's metadata, read with the `parquet` crate.
+struct Table {
+    schema: arrow_schema::SchemaRef,
+    batches: Vec<arrow_array::RecordBatch>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Self {
+        let file = std::fs::File::open(path).unwrap();
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+        let schema = builder.schema().clone();
+        let reader = builder.build().unwrap();
+        Table { schema, batches: reader.map(Result::unwrap).collect() }
+    }
+
+    fn column<T>(&self, name: &str, f: impl Fn(&dyn arrow_array::Array) -> Vec<T>) -> Vec<T> {
+        self.batches
+            .iter()
+            .flat_map(|b| f(b.column_by_name(name).unwrap_or_else(|| panic!("no column {name}"))))
+            .collect()
+    }
+
+    fn f64s(&self, name: &str) -> Vec<Option<f64>> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_primitive::<arrow_array::types::Float64Type>().iter().collect())
+    }
+
+    fn i64s(&self, name: &str) -> Vec<i64> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_primitive::<arrow_array::types::Int64Type>().iter().map(Option::unwrap).collect())
+    }
+
+    fn strings(&self, name: &str) -> Vec<Option<String>> {
+        use arrow_array::cast::AsArray;
+        self.column(name, |a| a.as_string::<i32>().iter().map(|s| s.map(str::to_owned)).collect())
+    }
+}
+
+#[test]
+fn the_export_holds_every_pixel_as_the_summary_counts_them() {
+    let (p, sigmas) = (21usize, [0i64, 30]);
+    let dir = tempfile::tempdir().unwrap();
+    let (sum, table) = (dir.path().join("s.json"), dir.path().join("t.parquet"));
+    rotacc()
+        .args(["-q", "--no-file", "--sigma", "0,30", "--pixels", "21"])
+        .args(["--summary", sum.to_str().unwrap(), "--export", table.to_str().unwrap()])
+        .assert()
+        .success();
+    let (v, t) = (summary(&sum), Table::read(&table));
+    let names: Vec<&str> = t.schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let documented: Vec<String> = rotacc::export::fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(names, documented);
+    let parameters: Value = serde_json::from_str(&t.schema.metadata()[rotacc::export::PARAMETERS_KEY]).unwrap();
+    assert_eq!(parameters, v["parameters"]);
+    let (sigma, row, col, pixel) = (t.i64s("sigma_deg"), t.i64s("row"), t.i64s("col"), t.i64s("pixel"));
+    assert_eq!(sigma.len(), sigmas.len() * p * p);
+    let (status, alpha, upper) = (t.strings("status"), t.f64s("alpha_deg"), t.f64s("alpha_upper_deg"));
+    let (phi, theta) = (t.f64s("phi_deg"), t.f64s("theta_deg"));
+    for (k, (&s, slice)) in sigmas.iter().zip(v["slices"].as_array().unwrap()).enumerate() {
+        let rows = k * p * p..(k + 1) * p * p;
+        let count = |what: &str| rows.clone().filter(|&i| status[i].as_deref() == Some(what)).count() as u64;
+        assert_eq!(count("outside"), slice["pixels"]["outside"].as_u64().unwrap());
+        assert_eq!(count("singular"), slice["pixels"]["singular"].as_u64().unwrap());
+        assert_eq!(count("uncertified"), slice["uncertified"].as_u64().unwrap());
+        assert_eq!(count("certified") + count("uncertified"), slice["pixels"]["valid"].as_u64().unwrap());
+        for (j, i) in rows.clone().enumerate() {
+            assert_eq!((sigma[i], pixel[i], row[i] * p as i64 + col[i]), (s, j as i64, j as i64), "row {i}");
+            assert_eq!(alpha[i].is_some(), matches!(status[i].as_deref(), Some("certified" | "uncertified")));
+            assert!(upper[i].is_none_or(|u| u >= alpha[i].unwrap()), "row {i}");
+        }
+        let max = rows.clone().filter_map(|i| alpha[i]).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(max, slice["alpha_max_deg"]["max"].as_f64().unwrap(), "the summary's maximum, to the bit");
+        let worst = &slice["worst_alpha"];
+        let i = rows.start + worst["pixel"].as_u64().unwrap() as usize;
+        assert_eq!((alpha[i], upper[i]), (worst["value_deg"].as_f64(), worst["upper_deg"].as_f64()));
+        assert_eq!((phi[i], theta[i]), (worst["tt_deg"][0].as_f64(), worst["tt_deg"][1].as_f64()));
+        assert_eq!(status[i].as_deref() == Some("certified"), worst["certified"] == true);
+        assert_eq!(t.strings("alpha_location")[i].as_deref(), worst["location"].as_str());
+        let offset = |n: usize| t.f64s(&format!("alpha_offset{n}_deg"))[i];
+        assert_eq!(
+            [offset(1), offset(2), offset(3)].map(Option::unwrap),
+            [0, 1, 2].map(|j| worst["joint_offsets_deg"][j].as_f64().unwrap())
+        );
+    }
+}
+
+#[test]
+fn a_sampling_methods_export_has_no_upper_bounds() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("t.parquet");
+    rotacc()
+        .args(["-q", "--no-file", "--sigma", "60", "--pixels", "5", "--method", "corners"])
+        .args(["--export", table.to_str().unwrap()])
+        .assert()
+        .success();
+    let t = Table::read(&table);
+    let status = t.strings("status");
+    assert!(status.iter().all(|s| matches!(s.as_deref(), Some("sampled" | "outside"))), "{status:?}");
+    assert!(t.f64s("beta_upper_deg").iter().all(Option::is_none));
+    assert_eq!(t.i64s("pixel"), (0..25).collect::<Vec<i64>>());
+    let names: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(names, ["t.parquet"], "no temporary file left behind");
+}
+
+#[test]
+fn the_readme_documents_the_export_schema_in_order() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let export = readme.split("### Parquet export").nth(1).expect("an export section");
+    let table = export.split("\n\n").find(|p| p.starts_with("| column")).expect("the schema table");
+    let documented: Vec<&str> = table
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .flat_map(|row| row.split('|').nth(1).unwrap().split('`').skip(1).step_by(2))
+        .collect();
+    let fields: Vec<String> = rotacc::export::fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(documented, fields, "the README's columns, in order");
 }

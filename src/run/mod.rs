@@ -2,6 +2,7 @@
 //! and `pose`. Only orchestration: the configuration is [`crate::options`], the
 //! computation [`crate::sweep`], the recording [`crate::record`].
 
+mod export_file;
 mod progress;
 pub mod staged;
 pub mod summary;
@@ -15,13 +16,14 @@ use crate::record::{self, Contents, Recording, Sinks};
 use crate::sweep::compare::compare_slice;
 use crate::sweep::modes::sweep_modes;
 use crate::sweep::worst_pose::worst_pose;
-use crate::sweep::{Maximizer, sweep_slice};
+use crate::sweep::{Maximizer, Slice, sweep_slice};
 use anyhow::{Context, Result};
+use export_file::ExportFile;
 use progress::Progress;
 use staged::{Staged, write_atomic};
 use std::io::Write;
 use std::time::Instant;
-use summary::{SliceSummary, Summary};
+use summary::{CompareFigures, ModesFigures, SliceSummary, Summary};
 
 /// Runs the command of `cli` (`sweep` when none is given).
 pub fn run(cli: &Cli) -> Result<()> {
@@ -37,8 +39,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let options = SweepOptions::from_cli_arguments(args);
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().context("cannot start worker threads")?;
-    // Nothing is created before the summary's directory is known to exist.
-    if let Some(path) = &options.outputs.summary {
+    // Nothing is created before the summary's and the export's directories are known to exist.
+    for path in [&options.outputs.summary, &options.outputs.export].into_iter().flatten() {
         staged::target_dir(path)?;
     }
     let recording = RecordingOutput::open(&options)?;
@@ -55,10 +57,16 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         progress: &progress,
         recording: recording.as_ref().map(|r| &r.rec),
     };
-    let slices = options.sweep.sigmas_deg.iter().map(|&s| runner.run(s)).collect::<Result<Vec<_>>>()?;
+    let mut export =
+        options.outputs.export.as_deref().map(|p| ExportFile::create(p, &options.parameters)).transpose()?;
+    let slices =
+        options.sweep.sigmas_deg.iter().map(|&s| runner.run(s, export.as_mut())).collect::<Result<Vec<_>>>()?;
     progress.finish();
     if let Some(r) = recording {
         r.close()?;
+    }
+    if let Some(e) = export {
+        e.commit()?;
     }
     let summary = Summary { parameters: options.parameters.clone(), slices };
     if let Some(path) = &options.outputs.summary {
@@ -107,9 +115,9 @@ struct SliceRun<'a> {
 }
 
 impl SliceRun<'_> {
-    /// Sweeps the slice `sigma_deg` and records it with what else was asked for; its
-    /// summary, timed on the sweep alone.
-    fn run(&self, sigma_deg: i64) -> Result<SliceSummary> {
+    /// Sweeps the slice `sigma_deg`, computes what else was asked for, records and exports
+    /// it; its summary, timed on the sweep alone.
+    fn run(&self, sigma_deg: i64, export: Option<&mut ExportFile>) -> Result<SliceSummary> {
         let o = self.options;
         self.progress.message(format!("σ = {sigma_deg}°"));
         let start = Instant::now();
@@ -119,18 +127,36 @@ impl SliceRun<'_> {
         if let Some(rec) = self.recording {
             let pose = stats.worst_alpha.as_ref().and_then(|w| worst_pose(&slice, w, o.sweep.mode));
             record::log_slice(rec, &o.scales, &slice, &stats, pose.as_ref())?;
-            if o.compare {
-                let cmp = self.pool.install(|| compare_slice(&o.sweep, sigma_deg, &slice.pixels));
-                record::log_compare(rec, &o.scales, &cmp, &cmp.summary())?;
-            }
-            if o.all_modes {
-                let modes = self.pool.install(|| sweep_modes(&o.sweep, &slice, self.method));
-                record::log_modes(rec, &o.scales, &modes)?;
-            }
+        }
+        let compare = o.compare.then(|| self.compare(&slice)).transpose()?;
+        let modes = o.all_modes.then(|| self.modes(&slice)).transpose()?;
+        if let Some(rec) = self.recording {
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             rec.flush()?;
         }
-        Ok(SliceSummary { stats, wall_s })
+        if let Some(e) = export {
+            e.write(&slice)?;
+        }
+        Ok(SliceSummary { stats, wall_s, compare, modes })
+    }
+
+    /// `--compare` on `slice`, recorded if there is a recording; its figures.
+    fn compare(&self, slice: &Slice) -> Result<CompareFigures> {
+        let cmp = self.pool.install(|| compare_slice(&self.options.sweep, slice.sigma_deg, &slice.pixels));
+        let summary = cmp.summary();
+        if let Some(rec) = self.recording {
+            record::log_compare(rec, &self.options.scales, &cmp, &summary)?;
+        }
+        Ok(CompareFigures::from(&summary))
+    }
+
+    /// `--mode all` on `slice`, recorded if there is a recording; its figures.
+    fn modes(&self, slice: &Slice) -> Result<ModesFigures> {
+        let modes = self.pool.install(|| sweep_modes(&self.options.sweep, slice, self.method));
+        if let Some(rec) = self.recording {
+            record::log_modes(rec, &self.options.scales, &modes)?;
+        }
+        Ok(ModesFigures::from(&modes))
     }
 }
 
@@ -141,7 +167,7 @@ fn print_report(outputs: &Outputs, slices: &[SliceSummary]) {
     }
     let mut out: Box<dyn Write> =
         if outputs.stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
-    let report: String = slices.iter().map(SliceSummary::report_line).collect();
+    let report = summary::report(slices);
     let _ = out.write_all(report.as_bytes());
     if let Some(path) = &outputs.recording {
         let _ = writeln!(out, "wrote {}", path.display());

@@ -1,8 +1,14 @@
 //! What a sweep reports: the summary JSON and the text report, one line per slice.
 
+use crate::euler::Convention;
 use crate::options::Parameters;
 use crate::sweep::SliceStats;
+use crate::sweep::compare::{CompareSummary, FRAMES};
+use crate::sweep::modes::ModesSlice;
+use crate::sweep::stats::{Distribution, Worst};
+use crate::sweep::symmetry::SymmetryCheck;
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// One slice of the summary.
 #[derive(Debug, Serialize)]
@@ -10,6 +16,12 @@ pub struct SliceSummary {
     #[serde(flatten)]
     pub stats: SliceStats,
     pub wall_s: f64,
+    /// `--compare`: the comparison's figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareFigures>,
+    /// `--mode all`: how the working modes' maps differ, and the symmetry checks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<ModesFigures>,
 }
 
 /// The summary JSON: `{"parameters": ..., "slices": [...]}`.
@@ -19,18 +31,108 @@ pub struct Summary {
     pub slices: Vec<SliceSummary>,
 }
 
+/// One Euler angle's figures in the summary.
+#[derive(Debug, Serialize)]
+pub struct EulerFigures {
+    /// Largest error over the pixels in each base frame (`robot_base`, `tt_base`), degrees.
+    pub max_deg: BTreeMap<&'static str, f64>,
+    /// Largest relative change of a pixel's error between the frames.
+    pub largest_change: f64,
+    /// Pixels whose error changes by more than 10 % between the frames.
+    pub pixels_changing: usize,
+}
+
+/// The comparison of a slice in the summary, degrees (the figures of `compare/notes`).
+#[derive(Debug, Serialize)]
+pub struct CompareFigures {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Per convention (`zyx`, `zyz`), its angles 1 to 3.
+    pub euler: BTreeMap<&'static str, Vec<EulerFigures>>,
+    /// Largest relative difference between the error pair computed in either frame.
+    pub pair_change: f64,
+    pub rotation_angle_max_deg: f64,
+    /// Mean over the pixels of alpha^2 / (alpha^2 + beta^2) at the largest rotation angle.
+    pub mean_tilt_share: f64,
+}
+
+impl From<&CompareSummary> for CompareFigures {
+    fn from(c: &CompareSummary) -> Self {
+        let angle = |e: &crate::sweep::compare::EulerAngleSummary| EulerFigures {
+            max_deg: FRAMES.iter().zip(e.max).map(|(f, m)| (*f, m.to_degrees())).collect(),
+            largest_change: e.largest_change,
+            pixels_changing: e.pixels_changing,
+        };
+        CompareFigures {
+            pixels: c.pixels,
+            euler: Convention::ALL
+                .iter()
+                .zip(&c.euler)
+                .map(|(conv, a)| (conv.name(), a.iter().map(angle).collect()))
+                .collect(),
+            pair_change: c.pair_change,
+            rotation_angle_max_deg: c.rotation_angle_max.to_degrees(),
+            mean_tilt_share: c.mean_tilt_share,
+        }
+    }
+}
+
+/// `--mode all` of a slice in the summary (the figures of `modes/notes`).
+#[derive(Debug, Serialize)]
+pub struct ModesFigures {
+    /// Largest relative difference between a mode's map and the main one, alpha and beta alike.
+    pub largest_difference: f64,
+    pub symmetry: SymmetryCheck,
+}
+
+impl From<&ModesSlice> for ModesFigures {
+    fn from(m: &ModesSlice) -> Self {
+        ModesFigures { largest_difference: m.largest_difference, symmetry: m.symmetry }
+    }
+}
+
+/// The report's legend, printed above its lines.
+const REPORT_HEADER: &str = "\
+α_max, β_max: the largest tilt and torsion of the camera axis over the joint-error box at each pixel; \
+max and mean over the valid pixels, degrees.
+  max certified: proven to within --tol; max uncertified: attained at a pixel whose gap was not closed \
+(a lower bound there), followed by the largest over the certified pixels; max sampled: the largest sampled value \
+(grid, corners).
+  singular: pixels without a value; uncertified: valid pixels whose gap was not closed; argmax inside: share of \
+the pixels whose maximum lies strictly inside the box; last, the slice's sweep time.
+";
+
+/// The text report: the legend, then one line per slice.
+pub fn report(slices: &[SliceSummary]) -> String {
+    std::iter::once(REPORT_HEADER.to_owned()).chain(slices.iter().map(SliceSummary::report_line)).collect()
+}
+
+/// A slice's largest value of one measure, with its status: `max` over the valid pixels,
+/// `worst` its pixel, `certified` the worst certified pixel (certifying methods).
+fn headline(max: &Distribution, worst: &Option<Worst>, certified: Option<&Option<Worst>>) -> String {
+    let status = match worst.map(|w| (w.certified, certified)) {
+        None => String::new(),
+        Some((None, _)) => " sampled".to_owned(),
+        Some((Some(true), _)) => " certified".to_owned(),
+        Some((Some(false), Some(Some(c)))) => format!(" uncertified (certified max {:.4}°)", c.value_deg),
+        Some((Some(false), _)) => " uncertified (no pixel certified)".to_owned(),
+    };
+    format!("max {:.4}°{status}", max.max)
+}
+
 impl SliceSummary {
     /// The slice's line of the text report.
     pub fn report_line(&self) -> String {
         let s = &self.stats;
         // Certified sweeps also count the pixels whose gap could not be closed.
         let uncertified = s.uncertified.map_or(String::new(), |u| format!("  uncertified {u:>5}"));
+        let certified = s.worst_certified.as_ref();
         format!(
-            "σ = {:>4}°  α_max: max {:.4}° mean {:.4}°  β_max: max {:.4}° mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
+            "σ = {:>4}°  α_max: {} mean {:.4}°  β_max: {} mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
             s.sigma_deg,
-            s.alpha_max_deg.max,
+            headline(&s.alpha_max_deg, &s.worst_alpha, certified.map(|c| &c.alpha)),
             s.alpha_max_deg.mean,
-            s.beta_max_deg.max,
+            headline(&s.beta_max_deg, &s.worst_beta, certified.map(|c| &c.beta)),
             s.beta_max_deg.mean,
             s.pixels.singular,
             100.0 * s.argmax.alpha.inside_fraction(),
