@@ -178,3 +178,17 @@ fn small_budgets_still_search() {
     }
     assert!(searched > 20 && certified > 0, "{certified} of {searched} searched pixels certified");
 }
+
+#[test]
+fn the_slice_note_gives_the_worst_pixels_their_status() {
+    // At sigma = 120 the worst pixels lie next to the C- curves, where the gap stays open.
+    let p = params(41, 0.01);
+    let stats = sweep_slice(&p, 120, &Certified::default(), &|_| {}).stats();
+    let worst = stats.worst_alpha.as_ref().unwrap();
+    assert_eq!(worst.certified, Some(false), "{worst:?}");
+    let note = rotacc::record::slice_markdown(&stats);
+    let line = note.lines().find(|l| l.starts_with("Worst α:")).unwrap();
+    assert!(line.contains("uncertified: a lower bound") && !line.contains("corner"), "{line}");
+    let certified = note.lines().find(|l| l.starts_with("Worst certified α:")).unwrap();
+    assert!(certified.ends_with(", certified."), "{certified}");
+}

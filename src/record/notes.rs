@@ -88,25 +88,19 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
 
 /// The per-slice note.
 pub fn slice_markdown(s: &SliceStats) -> String {
-    let worst = |w: &Option<Worst>| match w {
-        Some(w) => format!(
-            "{:.4}° at (φ, θ) = ({:.1}°, {:.1}°), joint offsets ({:+.4}°, {:+.4}°, {:+.4}°), {}",
-            w.value_deg,
-            w.tt_deg[0],
-            w.tt_deg[1],
-            w.joint_offsets_deg[0],
-            w.joint_offsets_deg[1],
-            w.joint_offsets_deg[2],
-            w.location
-        ),
-        None => "no valid pixel".to_owned(),
-    };
     let a = &s.argmax;
+    let certified = s.worst_certified.as_ref().map_or(String::new(), |w| {
+        format!(
+            "Worst certified α: {}.\n\nWorst certified β: {}.\n\n",
+            worst_markdown(w.alpha.as_ref()),
+            worst_markdown(w.beta.as_ref())
+        )
+    });
     format!(
         "## Slice σ = {}°\n\n\
          | | max | mean | median |\n|---|---|---|---|\n\
          | α_max (deg) | {:.4} | {:.4} | {:.4} |\n| β_max (deg) | {:.4} | {:.4} | {:.4} |\n\n\
-         Worst α: {}.\n\nWorst β: {}.\n\n\
+         Worst α: {}.\n\nWorst β: {}.\n\n{certified}\
          Pixels: {} valid, {} singular (NaN), {} outside the disc.\n\n\
          Where the maximum lies in the joint-error box (pixels): α: {} corner, {} edge, {} face, {} inside; \
          β: {} corner, {} edge, {} face, {} inside.\n",
@@ -117,8 +111,8 @@ pub fn slice_markdown(s: &SliceStats) -> String {
         s.beta_max_deg.max,
         s.beta_max_deg.mean,
         s.beta_max_deg.median,
-        worst(&s.worst_alpha),
-        worst(&s.worst_beta),
+        worst_markdown(s.worst_alpha.as_ref()),
+        worst_markdown(s.worst_beta.as_ref()),
         s.pixels.valid,
         s.pixels.singular,
         s.pixels.outside,
@@ -130,6 +124,24 @@ pub fn slice_markdown(s: &SliceStats) -> String {
         a.beta.edge,
         a.beta.face,
         a.beta.inside,
+    )
+}
+
+/// A worst pixel in words, with its status: certified, or only a lower bound with the
+/// proven upper one (an uncertified pixel's location is that of the attained point only).
+fn worst_markdown(w: Option<&Worst>) -> String {
+    let Some(w) = w else { return "no valid pixel".to_owned() };
+    let status = match (w.certified, w.upper_deg) {
+        (Some(true), _) => format!(", {}, certified", w.location),
+        (Some(false), Some(u)) if u.is_finite() => {
+            format!(", uncertified: a lower bound, the maximum is at most {u:.4}°")
+        }
+        (Some(false), _) => ", uncertified: a lower bound, the box could not be bounded".to_owned(),
+        (None, _) => format!(", {} (sampled)", w.location),
+    };
+    format!(
+        "{:.4}° at (φ, θ) = ({:.1}°, {:.1}°), joint offsets ({:+.4}°, {:+.4}°, {:+.4}°){status}",
+        w.value_deg, w.tt_deg[0], w.tt_deg[1], w.joint_offsets_deg[0], w.joint_offsets_deg[1], w.joint_offsets_deg[2],
     )
 }
 
