@@ -111,8 +111,13 @@ pub struct SweepArgs {
     #[arg(long)]
     pub spawn: bool,
     /// Also stream to a running Rerun viewer (default rerun+http://127.0.0.1:9876/proxy).
-    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy",
+          value_parser = crate::record::check_viewer_url)]
     pub connect: Option<String>,
+    /// Seconds a viewer (--spawn, --connect) may take to answer, to take data or to close
+    /// the stream before streaming to it is given up (the other outputs are still written).
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0, value_parser = parse_timeout)]
+    pub viewer_timeout: f64,
     /// Stream the recording to stdout (pipe into `rerun -`); the text report goes to stderr.
     #[arg(long)]
     pub stdout: bool,
@@ -230,6 +235,11 @@ fn parse_tol(s: &str) -> Result<f64, String> {
 fn parse_positive(s: &str) -> Result<f64, String> {
     let x = parse_number(s, "value")?;
     if x > 0.0 { Ok(x) } else { Err(format!("must be positive, got {x}")) }
+}
+
+fn parse_timeout(s: &str) -> Result<f64, String> {
+    let x = parse_number(s, "timeout")?;
+    if x > 0.0 && x <= 3600.0 { Ok(x) } else { Err(format!("timeout must be in (0, 3600] seconds, got {x}")) }
 }
 
 /// The largest grid accepted per joint.

@@ -6,17 +6,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
-    // Ctrl-C: drop the partial outputs (earlier results are never touched), exit 130.
-    let _ = ctrlc::set_handler(|| {
-        rotacc::run::remove_partial_files();
-        eprintln!("rotacc: interrupted; no output written");
-        std::process::exit(130);
-    });
+    // SIGINT, SIGTERM, SIGHUP: see rotacc::run::interrupt (earlier results are never touched).
+    let _ = ctrlc::set_handler(rotacc::run::on_signal);
     match rotacc::run::run(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            rotacc::run::end(|| ());
+            ExitCode::SUCCESS
+        }
         Err(e) => {
-            eprintln!("rotacc: {e:#}");
-            ExitCode::FAILURE
+            rotacc::run::end(|| rotacc::run::say(&format!("rotacc: {e:#}")));
+            ExitCode::from(rotacc::run::exit_status(&e))
         }
     }
 }

@@ -50,6 +50,8 @@ pub struct Outputs {
     pub connect: Option<String>,
     /// Also stream to stdout (the report then goes to stderr).
     pub stdout: bool,
+    /// How long a viewer may take to answer, to take data or to close.
+    pub viewer_timeout: std::time::Duration,
     /// The recording's id: given, or [`Parameters::recording_id`].
     pub recording_id: String,
     /// The summary JSON.
@@ -149,6 +151,7 @@ impl SweepOptions {
             spawn: args.spawn,
             connect: args.connect.clone(),
             stdout: args.stdout,
+            viewer_timeout: std::time::Duration::from_secs_f64(args.viewer_timeout),
             recording_id: args.recording_id.clone().unwrap_or_else(|| parameters.recording_id()),
             summary: args.summary.clone(),
             quiet: args.quiet,

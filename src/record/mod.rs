@@ -14,6 +14,7 @@
 mod blueprint;
 pub mod colormap;
 mod compare;
+mod encoded;
 pub mod geometry;
 mod maps;
 mod notes;
@@ -23,11 +24,12 @@ mod robot;
 mod singularities;
 mod sinks;
 mod stats;
+mod viewer;
 
 pub use blueprint::Contents;
 pub use maps::mode_path;
 pub use notes::{about_markdown, compare_markdown, modes_markdown, slice_markdown};
-pub use sinks::{RecordError, Recording, Sinks};
+pub use sinks::{Closed, RecordError, Recording, Sinks, check_viewer_url};
 
 use sinks::At;
 

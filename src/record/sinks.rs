@@ -1,45 +1,78 @@
 //! The recording's sinks (file, new viewer, running viewer, stdout), and how each log call
 //! reaches them: see [`Recording::log`].
 
+use super::encoded::{Encoded, EncodedSink};
+use super::viewer::{Viewer, ViewerSink};
 use super::{APP_ID, TIMELINE, blueprint};
 use rerun::log::{Chunk, ChunkError, RowId};
-use rerun::sink::{FileSink, FileSinkError, GrpcSink, LogSink, SinkFlushError};
+use rerun::sink::{LogSink, SinkFlushError};
 use rerun::{AsComponents, EntityPath, RecordingStream, RecordingStreamError, TimeCell, TimePoint};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
 
 /// What can go wrong opening or writing the recording.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
     #[error("--stdout would write binary data to a terminal: pipe it, e.g. `rotacc --stdout | rerun -`")]
     StdoutIsATerminal,
-    #[error("cannot create {}", path.display())]
-    CreateFile { path: PathBuf, source: FileSinkError },
-    #[error("cannot stream to stdout")]
-    Stdout(#[source] FileSinkError),
+    #[error("cannot write the recording {}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+    #[error("cannot stream the recording to stdout: its reader is gone (the pipe was closed)")]
+    StdoutClosed,
+    #[error("cannot stream the recording to stdout")]
+    Stdout(#[source] std::io::Error),
     #[error("cannot start a Rerun viewer (is `rerun` on PATH?)")]
     Spawn(#[source] rerun::SpawnError),
     #[error("invalid viewer URL {url:?}")]
     ViewerUrl { url: String, source: rerun::external::re_uri::Error },
+    #[error("cannot stream to the viewer at {url}: {why}")]
+    Viewer { url: String, why: String },
     #[error("cannot open the recording")]
     Open(#[source] RecordingStreamError),
     #[error("cannot log {path}")]
     Log { path: EntityPath, source: ChunkError },
     #[error("cannot write the recording")]
-    Write(#[source] SinkFlushError),
+    Flush(#[source] SinkFlushError),
 }
 
 /// Where the recording goes.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Debug)]
 pub struct Sinks<'a> {
-    /// A file, written under this very name.
-    pub file: Option<&'a Path>,
+    /// A file open for writing, and the name its failures are reported by.
+    pub file: Option<(std::fs::File, &'a Path)>,
     /// A new viewer, started from PATH.
     pub spawn: bool,
     /// A running viewer at this URL.
     pub connect: Option<&'a str>,
     /// Stdout, which must not be a terminal.
     pub stdout: bool,
+    /// How long a viewer may take to answer, to take data or to close before it is given up.
+    pub viewer_timeout: Duration,
+}
+
+/// Where an encoded byte stream goes, as its failures name it.
+enum Bytes {
+    File(PathBuf),
+    Stdout,
+}
+
+impl Bytes {
+    fn error(&self, source: std::io::Error) -> RecordError {
+        match self {
+            Bytes::File(path) => RecordError::Write { path: path.clone(), source },
+            Bytes::Stdout if source.kind() == std::io::ErrorKind::BrokenPipe => RecordError::StdoutClosed,
+            Bytes::Stdout => RecordError::Stdout(source),
+        }
+    }
+}
+
+/// The outcome of a recording closed without an error of its own (see [`Recording::close`]).
+#[derive(Debug)]
+pub struct Closed {
+    /// The first viewer that failed ([`RecordError::Viewer`]); the file and stdout are complete all the same.
+    pub viewer_failure: Option<RecordError>,
 }
 
 /// When a logged value holds.
@@ -54,30 +87,37 @@ pub enum At {
 /// An open recording.
 pub struct Recording {
     stream: RecordingStream,
+    encoded: Vec<(Bytes, Arc<Encoded>)>,
+    viewers: Vec<Arc<Viewer>>,
 }
 
 impl Recording {
     /// Opens the recording `id` on `sinks`, laid out for `contents`; `None` when there is no sink.
-    pub fn open(sinks: &Sinks, id: &str, contents: &blueprint::Contents) -> Result<Option<Self>, RecordError> {
+    pub fn open(sinks: Sinks, id: &str, contents: &blueprint::Contents) -> Result<Option<Self>, RecordError> {
         if sinks.stdout && std::io::stdout().is_terminal() {
             return Err(RecordError::StdoutIsATerminal);
         }
-        let mut out: Vec<Box<dyn LogSink>> = Vec::new();
-        if let Some(path) = sinks.file {
-            let file = FileSink::new(path).map_err(|source| RecordError::CreateFile { path: path.into(), source })?;
-            out.push(Box::new(file));
+        let mut encoded = Vec::new();
+        if let Some((file, path)) = sinks.file {
+            let bytes = Bytes::File(path.to_path_buf());
+            encoded.push((Encoded::new(Box::new(file)).map_err(|e| bytes.error(e))?, bytes));
         }
+        if sinks.stdout {
+            let stdout = Encoded::new(Box::new(std::io::stdout())).map_err(|e| Bytes::Stdout.error(e))?;
+            encoded.push((stdout, Bytes::Stdout));
+        }
+        let mut viewers = Vec::new();
         if sinks.spawn {
             let viewer = rerun::spawn(&rerun::SpawnOptions::default()).map_err(RecordError::Spawn)?;
             let url = format!("rerun+http://127.0.0.1:{}/proxy", viewer.port);
-            out.push(Box::new(GrpcSink::new(parse_url(&url)?)));
+            viewers.push(Viewer::start(&url, parse_url(&url)?, sinks.viewer_timeout));
         }
         if let Some(url) = sinks.connect {
-            out.push(Box::new(GrpcSink::new(parse_url(url)?)));
+            viewers.push(Viewer::start(url, parse_url(url)?, sinks.viewer_timeout));
         }
-        if sinks.stdout {
-            out.push(Box::new(FileSink::stdout().map_err(RecordError::Stdout)?));
-        }
+        let mut out: Vec<Box<dyn LogSink>> = Vec::new();
+        out.extend(encoded.iter().map(|(e, _)| Box::new(EncodedSink(e.clone())) as Box<dyn LogSink>));
+        out.extend(viewers.iter().map(|v| Box::new(ViewerSink(v.clone())) as Box<dyn LogSink>));
         if out.is_empty() {
             return Ok(None);
         }
@@ -86,7 +126,8 @@ impl Recording {
             .with_blueprint(blueprint::blueprint(contents))
             .set_sinks(out)
             .map_err(RecordError::Open)?;
-        Ok(Some(Recording { stream }))
+        let encoded = encoded.into_iter().map(|(e, b)| (b, e)).collect();
+        Ok(Some(Recording { stream, encoded, viewers }))
     }
 
     /// Logs `value` at `path`, `at` the given time: built here into a chunk of one row and
@@ -109,17 +150,50 @@ impl Recording {
         Ok(())
     }
 
-    /// Waits until everything logged so far has reached the sinks.
+    /// Waits until everything logged so far has been written: the first failed write to the
+    /// file or stdout, if any. A viewer's failure is not one (see [`Recording::viewer_failure`]).
     pub fn flush(&self) -> Result<(), RecordError> {
-        self.stream.flush_blocking().map_err(RecordError::Write)
+        let flushed = self.stream.flush_blocking();
+        // The sinks' own errors first: they say what failed.
+        for (bytes, e) in &self.encoded {
+            e.check().map_err(|source| bytes.error(source))?;
+        }
+        flushed.map_err(RecordError::Flush)
     }
 
-    /// Flushes and closes the recording: a file is complete (its footer written) only then.
-    pub fn close(self) -> Result<(), RecordError> {
+    /// The first viewer that streaming failed to, and why.
+    pub fn viewer_failure(&self) -> Option<RecordError> {
+        self.viewers.iter().find_map(|v| v.failure().map(|why| viewer_error(v, why)))
+    }
+
+    /// Flushes and closes the recording: the file and stdout are complete (their footers
+    /// written and flushed) only if this returns `Ok`; the viewers are waited for, at most
+    /// their timeout each.
+    pub fn close(self) -> Result<Closed, RecordError> {
         self.flush()?;
         drop(self.stream);
-        Ok(())
+        for (bytes, e) in &self.encoded {
+            e.finish().map_err(|source| bytes.error(source))?;
+        }
+        let mut viewer_failure = None;
+        for v in &self.viewers {
+            if let Err(why) = v.close() {
+                viewer_failure.get_or_insert(viewer_error(v, why));
+            }
+        }
+        Ok(Closed { viewer_failure })
     }
+}
+
+fn viewer_error(viewer: &Viewer, why: String) -> RecordError {
+    RecordError::Viewer { url: viewer.url().to_owned(), why }
+}
+
+/// `url` if it is a viewer's URL (`rerun+http://HOST:PORT/proxy`); for the command line.
+pub fn check_viewer_url(url: &str) -> Result<String, String> {
+    url.parse::<rerun::external::re_uri::ProxyUri>()
+        .map(|_| url.to_owned())
+        .map_err(|e| format!("not a viewer URL such as rerun+http://127.0.0.1:9876/proxy: {e}"))
 }
 
 fn parse_url(url: &str) -> Result<rerun::external::re_uri::ProxyUri, RecordError> {

@@ -2,11 +2,14 @@
 //! and `pose`. Only orchestration: the configuration is [`crate::options`], the
 //! computation [`crate::sweep`], the recording [`crate::record`].
 
+pub mod estimate;
+pub mod interrupt;
+pub mod paths;
 mod progress;
 pub mod staged;
 pub mod summary;
 
-pub use staged::remove_partial_files;
+pub use interrupt::{end, on_signal, say};
 
 use crate::cli::{Cli, Command, PoseArgs, SweepArgs};
 use crate::options::{Method, Outputs, SweepOptions};
@@ -17,8 +20,10 @@ use crate::sweep::modes::sweep_modes;
 use crate::sweep::worst_pose::worst_pose;
 use crate::sweep::{Maximizer, sweep_slice};
 use anyhow::{Context, Result};
+use estimate::Estimate;
+use paths::{Plan, Target};
 use progress::Progress;
-use staged::{Staged, write_atomic};
+use staged::Staged;
 use std::io::Write;
 use std::time::Instant;
 use summary::{SliceSummary, Summary};
@@ -32,69 +37,86 @@ pub fn run(cli: &Cli) -> Result<()> {
     }
 }
 
-/// `rotacc sweep`.
+/// The exit status of a failed run: 2 for bad input (an output path that cannot be written,
+/// found before anything is computed), 1 for anything else.
+pub fn exit_status(e: &anyhow::Error) -> u8 {
+    if e.downcast_ref::<paths::PathError>().is_some() { 2 } else { 1 }
+}
+
+/// `rotacc sweep`: the outputs are checked and staged before anything is computed, and put
+/// in place together once all are complete.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     let options = SweepOptions::from_cli_arguments(args);
+    let plan = Plan::check(&options.outputs)?;
+    announce(&options, &plan)?;
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().context("cannot start worker threads")?;
-    // Nothing is created before the summary's directory is known to exist.
-    if let Some(path) = &options.outputs.summary {
-        staged::target_dir(path)?;
-    }
-    let recording = RecordingOutput::open(&options)?;
-    if let Some(r) = &recording {
-        record::log_static_scene(&r.rec, &options.parameters, &options.sweep.raster, &options.scales)?;
+    let mut recording_file = plan.recording.as_ref().map(Staged::create).transpose()?;
+    let mut summary_file = plan.summary.as_ref().map(Staged::create).transpose()?;
+    let recording = open_recording(&options, recording_file.as_ref())?;
+    if let Some(rec) = &recording {
+        record::log_static_scene(rec, &options.parameters, &options.sweep.raster, &options.scales)?;
     }
     let method = options.method.maximizer();
-    let pixels = options.sweep.raster.len() * options.sweep.sigmas_deg.len();
-    let progress = Progress::new(pixels as u64, options.outputs.quiet);
+    let progress =
+        Progress::new((options.sweep.raster.len() * options.sweep.sigmas_deg.len()) as u64, options.outputs.quiet);
     let runner = SliceRun {
         options: &options,
         pool: &pool,
         method: method.as_ref(),
         progress: &progress,
-        recording: recording.as_ref().map(|r| &r.rec),
+        recording: recording.as_ref(),
+        // With no other output, a viewer that fails leaves nothing to compute for.
+        viewer_is_all: recording_file.is_none() && summary_file.is_none() && !options.outputs.stdout,
     };
     let slices = options.sweep.sigmas_deg.iter().map(|&s| runner.run(s)).collect::<Result<Vec<_>>>()?;
     progress.finish();
-    if let Some(r) = recording {
-        r.close()?;
-    }
+    let viewer_failure = recording.map(Recording::close).transpose()?.and_then(|c| c.viewer_failure);
     let summary = Summary { parameters: options.parameters.clone(), slices };
-    if let Some(path) = &options.outputs.summary {
+    if let Some(file) = &mut summary_file {
         let json = serde_json::to_string_pretty(&summary).context("cannot serialise the summary")?;
-        write_atomic(path, json.as_bytes())?;
+        file.write_all(json.as_bytes())?;
     }
-    print_report(&options.outputs, &summary.slices);
+    let mut staged: Vec<Staged> = recording_file.take().into_iter().chain(summary_file.take()).collect();
+    staged::commit(&mut staged)?;
+    print_report(&options.outputs, plan.writes_stdout, &summary.slices);
+    viewer_failure.map_or(Ok(()), |e| Err(e.into()))
+}
+
+/// Prints the estimates of a long run, and refuses one whose recording cannot fit on its disk.
+fn announce(options: &SweepOptions, plan: &Plan) -> Result<()> {
+    let estimate = Estimate::of(options);
+    let file = plan.recording.as_ref().and_then(|o| match &o.target {
+        Target::Replace { path, .. } => path.parent(),
+        Target::InPlace { .. } => None,
+    });
+    if let Some(dir) = file
+        && let Ok(free) = estimate::free_space(dir)
+    {
+        estimate.check_room(dir, free)?;
+    }
+    if estimate.is_long(file.is_some()) {
+        say(&format!("rotacc: {}", estimate.describe(file.is_some())));
+    }
     Ok(())
 }
 
-/// The recording and the file it is staged in.
-struct RecordingOutput {
-    rec: Recording,
-    file: Option<Staged>,
-}
-
-impl RecordingOutput {
-    /// Opens the recording on the sinks of `o`; `None` when there is none.
-    fn open(o: &SweepOptions) -> Result<Option<Self>> {
-        let file = o.outputs.recording.as_deref().map(Staged::new).transpose()?;
-        let sinks = Sinks {
-            file: file.as_ref().map(Staged::temp),
-            spawn: o.outputs.spawn,
-            connect: o.outputs.connect.as_deref(),
-            stdout: o.outputs.stdout,
-        };
-        let contents =
-            Contents { gaps: matches!(o.method, Method::Certified { .. }), compare: o.compare, modes: o.all_modes };
-        Ok(Recording::open(&sinks, &o.outputs.recording_id, &contents)?.map(|rec| RecordingOutput { rec, file }))
-    }
-
-    /// Closes the recording, then moves its file onto the target.
-    fn close(self) -> Result<()> {
-        self.rec.close()?;
-        self.file.map_or(Ok(()), Staged::commit)
-    }
+/// Opens the recording on the sinks of `o`, its file being `file`; `None` when there is none.
+fn open_recording(o: &SweepOptions, file: Option<&Staged>) -> Result<Option<Recording>> {
+    let file = match file {
+        Some(f) => Some((f.file()?, f.name())),
+        None => None,
+    };
+    let sinks = Sinks {
+        file,
+        spawn: o.outputs.spawn,
+        connect: o.outputs.connect.as_deref(),
+        stdout: o.outputs.stdout,
+        viewer_timeout: o.outputs.viewer_timeout,
+    };
+    let contents =
+        Contents { gaps: matches!(o.method, Method::Certified { .. }), compare: o.compare, modes: o.all_modes };
+    Ok(Recording::open(sinks, &o.outputs.recording_id, &contents)?)
 }
 
 /// What every slice of a sweep shares.
@@ -104,6 +126,8 @@ struct SliceRun<'a> {
     method: &'a dyn Maximizer,
     progress: &'a Progress,
     recording: Option<&'a Recording>,
+    /// The viewers are the only output: a failed one ends the run.
+    viewer_is_all: bool,
 }
 
 impl SliceRun<'_> {
@@ -129,18 +153,22 @@ impl SliceRun<'_> {
             }
             // Slices go out as they finish, so a live viewer fills in during the sweep.
             rec.flush()?;
+            if self.viewer_is_all
+                && let Some(e) = rec.viewer_failure()
+            {
+                return Err(e.into());
+            }
         }
         Ok(SliceSummary { stats, wall_s })
     }
 }
 
-/// The text report, one line per slice (on stderr when the recording streams to stdout).
-fn print_report(outputs: &Outputs, slices: &[SliceSummary]) {
+/// The text report, one line per slice (on stderr when an output is stdout).
+fn print_report(outputs: &Outputs, writes_stdout: bool, slices: &[SliceSummary]) {
     if outputs.quiet {
         return;
     }
-    let mut out: Box<dyn Write> =
-        if outputs.stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
+    let mut out: Box<dyn Write> = if writes_stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
     let report: String = slices.iter().map(SliceSummary::report_line).collect();
     let _ = out.write_all(report.as_bytes());
     if let Some(path) = &outputs.recording {
