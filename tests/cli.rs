@@ -1,5 +1,6 @@
 //! The command line, run as a user would: `rotacc pose`, `rotacc sweep --summary`, bad
-//! input (exit status 2, one line on stderr, nothing written).
+//! input (exit status 2, one line on stderr, nothing written). How outputs fail and are
+//! interrupted: tests/outputs.rs.
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -196,34 +197,4 @@ fn a_failed_run_leaves_earlier_output_alone() {
         .failure();
     assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
-}
-
-#[test]
-fn an_interrupted_run_leaves_earlier_output_alone_and_no_partial_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("keep.rrd");
-    std::fs::write(&out, b"earlier").unwrap();
-    let bin = assert_cmd::cargo::cargo_bin("rotacc");
-    // A sweep long enough to be interrupted (tens of seconds).
-    let mut child = std::process::Command::new(bin)
-        .args(["-q", "--method", "grid", "--samples", "101", "--sigma", "0", "-o", out.to_str().unwrap()])
-        .spawn()
-        .unwrap();
-    let partial = || {
-        std::fs::read_dir(dir.path())
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .any(|e| e.file_name().to_string_lossy().contains(".partial-"))
-    };
-    let start = std::time::Instant::now();
-    while !partial() {
-        assert!(start.elapsed().as_secs() < 20, "no partial file appeared");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(200));
-    std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130));
-    assert_eq!(std::fs::read(&out).unwrap(), b"earlier");
-    assert!(!partial(), "a partial file was left behind");
 }

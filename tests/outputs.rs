@@ -301,10 +301,13 @@ fn signal(child: &Child, name: &str) {
 fn sigint_sigterm_and_sighup_leave_earlier_outputs_and_no_partial_file() {
     for name in ["INT", "TERM", "HUP"] {
         let (dir, rrd, json) = earlier();
-        let child = rotacc(&[&LONG[..], &["-o", s(&rrd), "--summary", s(&json)]].concat()).spawn().unwrap();
+        let mut child = rotacc(&[&LONG[..], &["-o", s(&rrd), "--summary", s(&json)]].concat()).spawn().unwrap();
         let start = Instant::now();
         while !names(dir.path()).iter().any(|n| n.contains(".partial")) {
-            assert!(start.elapsed() < Duration::from_secs(20), "no temporary file appeared");
+            if start.elapsed() > Duration::from_secs(20) {
+                let _ = child.kill();
+                panic!("no temporary file appeared");
+            }
             std::thread::sleep(Duration::from_millis(10));
         }
         signal(&child, name);

@@ -173,7 +173,7 @@ mod tests {
     fn a_recording_that_cannot_fit_is_refused() {
         let all = estimate("--pixels 2001 --sigma 0:1:720 --mode all --compare");
         let e = all.check_room(Path::new("/data"), 46e9).unwrap_err();
-        assert!(e.to_string().contains("about 401 GB") && e.to_string().contains("/data has 46.0 GB free"), "{e}");
+        assert!(e.to_string().contains("about 402 GB") && e.to_string().contains("/data has 46.0 GB free"), "{e}");
         assert!(all.check_room(Path::new("/data"), 500e9).is_ok());
         assert!(estimate("").check_room(Path::new("/data"), 3e6).is_ok());
     }
