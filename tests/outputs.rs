@@ -139,20 +139,37 @@ fn output_paths_are_checked_before_computing() {
     no_temporary(dir.path());
 }
 
+/// A character device `major:minor` like /dev/`name`, made in `dir` where that is allowed
+/// (root), so that a run that wrongly replaced it would not replace the machine's; else
+/// /dev/`name` itself, which no other user can replace.
+fn device(dir: &Path, name: &str, major: u32, minor: u32) -> PathBuf {
+    let own = dir.join(name);
+    let made = Command::new("mknod")
+        .args([s(&own), "c", &major.to_string(), &minor.to_string()])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if made { own } else { Path::new("/dev").join(name) }
+}
+
 #[test]
 fn a_failing_summary_replaces_no_recording() {
     let (dir, rrd, _) = earlier();
-    // /proc takes no new file, even from root; /dev/full is a full disk; both fail late
+    let devices = tempfile::tempdir().unwrap();
+    let full = device(devices.path(), "full", 1, 7);
+    // /proc takes no new file, even from root; a full device is a full disk; both fail late
     // enough (creating the temporary, writing the summary) to catch a recording renamed early.
-    for summary in ["/proc/rotacc-summary.json", "/dev/full"] {
-        let f = run(&[&SMALL[..], &["-o", s(&rrd), "--summary", summary]].concat(), Duration::from_secs(20));
-        assert_eq!(f.status.code(), Some(1), "{summary}: {}", f.stderr);
-        assert!(one_line(&f).starts_with(&format!("rotacc: cannot write {summary}")), "{}", f.stderr);
-        assert!(is_earlier(&rrd), "--summary {summary} failed after the recording was replaced");
+    for summary in [Path::new("/proc/rotacc-summary.json"), &full] {
+        let f = run(&[&SMALL[..], &["-o", s(&rrd), "--summary", s(summary)]].concat(), Duration::from_secs(20));
+        assert_eq!(f.status.code(), Some(1), "{summary:?}: {}", f.stderr);
+        assert!(one_line(&f).starts_with(&format!("rotacc: cannot write {}", summary.display())), "{}", f.stderr);
+        assert!(is_earlier(&rrd), "--summary {summary:?} failed after the recording was replaced");
     }
-    let f = run(&[&SMALL[..], &["-o", "/dev/full"]].concat(), Duration::from_secs(20));
+    let f = run(&[&SMALL[..], &["-o", s(&full)]].concat(), Duration::from_secs(20));
     assert_eq!(f.status.code(), Some(1));
-    assert!(one_line(&f).contains("cannot write the recording /dev/full: No space left on device"), "{}", f.stderr);
+    let message = format!("cannot write the recording {}: No space left on device", full.display());
+    assert!(one_line(&f).contains(&message), "{}", f.stderr);
+    assert!(std::fs::metadata(&full).unwrap().file_type().is_char_device());
     no_temporary(dir.path());
 }
 
@@ -261,12 +278,18 @@ fn a_run_of_days_says_so_before_it_starts() {
 #[test]
 fn a_device_a_pipe_and_a_link_are_written_not_replaced() {
     let dir = tempfile::tempdir().unwrap();
+    let devices = tempfile::tempdir().unwrap();
+    let null = device(devices.path(), "null", 1, 3);
     let summary = dir.path().join("s.json");
-    let f = run(&[&SMALL[..], &["-o", "/dev/null", "--summary", s(&summary)]].concat(), Duration::from_secs(20));
+    let f = run(&[&SMALL[..], &["-o", s(&null), "--summary", s(&summary)]].concat(), Duration::from_secs(20));
     assert!(f.status.success(), "{}", f.stderr);
-    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
-    let f = run(&[&SMALL[..], &["--no-file", "--summary", "/dev/stdout"]].concat(), Duration::from_secs(20));
+    assert!(std::fs::metadata(&null).unwrap().file_type().is_char_device());
+    // As /dev/stdout is, a link to the process's stdout (here a pipe).
+    let stdout = devices.path().join("stdout");
+    std::os::unix::fs::symlink("/proc/self/fd/1", &stdout).unwrap();
+    let f = run(&[&SMALL[..], &["--no-file", "--summary", s(&stdout)]].concat(), Duration::from_secs(20));
     assert!(f.status.success(), "{}", f.stderr);
+    assert!(std::fs::symlink_metadata(&stdout).unwrap().file_type().is_symlink());
     let json: serde_json::Value = serde_json::from_slice(&f.stdout).unwrap();
     assert_eq!(json["parameters"]["pixels"], 5);
     // A named pipe is written in place, read as it is written.
