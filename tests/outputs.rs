@@ -389,6 +389,26 @@ fn a_closed_stdout_ends_the_run_with_one_line() {
     assert_eq!(one_line(&f), "rotacc: cannot stream the recording to stdout: its reader is gone (the pipe was closed)");
 }
 
+#[test]
+fn a_closed_stdout_ends_a_long_run_at_once_not_after_the_slice() {
+    let mut child = rotacc(&[&LONG[..], &["--no-file", "--stdout"]].concat()).spawn().unwrap();
+    let mut out = child.stdout.take().unwrap();
+    // Everything written before the slice (minutes of computing) is read, then the pipe closed.
+    rustix::fs::fcntl_setfl(&out, rustix::fs::OFlags::NONBLOCK).unwrap();
+    let (start, mut read, mut buf) = (Instant::now(), 0, vec![0u8; 1 << 16]);
+    while start.elapsed() < Duration::from_millis(1500) {
+        match out.read(&mut buf) {
+            Ok(n) => read += n,
+            Err(_) => std::thread::sleep(Duration::from_millis(10)),
+        }
+    }
+    assert!(read > 1000, "{read} bytes");
+    drop(out);
+    let f = wait(child, Duration::from_secs(5));
+    assert_eq!(f.status.code(), Some(1), "{}", f.stderr);
+    assert_eq!(one_line(&f), "rotacc: cannot stream the recording to stdout: its reader is gone (the pipe was closed)");
+}
+
 /// The file decodes completely, footer included.
 fn complete(path: &Path) -> bool {
     use rerun::external::re_log_encoding::DecoderApp;

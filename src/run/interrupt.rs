@@ -5,6 +5,9 @@
 //! so and exits with status 130; once the run reports how it ended (the report of a
 //! failure, or none: success), it is left to exit with its own status.
 //!
+//! A reader of stdout that goes away while the recording streams there stops the run the
+//! same way, with exit status 1.
+//!
 //! One lock guards the phase and the list of temporary files: a temporary is created and
 //! listed under it, and the handler removes the listed ones under it and exits holding
 //! it, so no temporary can appear after the handler's clean-up.
@@ -25,10 +28,19 @@ enum Phase {
     Ending,
 }
 
-/// What a signal does in a phase.
+/// What stops a run from outside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stop {
+    /// SIGINT, SIGTERM or SIGHUP.
+    Signal,
+    /// The reader of stdout, where the recording streams, went away.
+    StdoutClosed,
+}
+
+/// What a stop does in a phase.
 #[derive(Debug, PartialEq, Eq)]
 enum Action {
-    /// Remove the temporary files, say that nothing was written, exit 130.
+    /// Remove the temporary files, say why nothing was written, exit.
     Discard,
     /// Say which outputs were written, exit 130.
     Report(String),
@@ -49,27 +61,40 @@ fn lock() -> MutexGuard<'static, State> {
     STATE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-fn action(phase: &Phase) -> Action {
-    match phase {
-        Phase::Running => Action::Discard,
-        Phase::Committed(what) => Action::Report(what.clone()),
-        Phase::Ending | Phase::Committing => Action::Ignore,
+fn action(stop: Stop, phase: &Phase) -> Action {
+    match (stop, phase) {
+        (_, Phase::Running) => Action::Discard,
+        (Stop::Signal, Phase::Committed(what)) => Action::Report(what.clone()),
+        // Once committed, stdout had the whole recording before its reader went.
+        (Stop::StdoutClosed, Phase::Committed(_)) | (_, Phase::Ending | Phase::Committing) => Action::Ignore,
     }
 }
 
 /// The handler of SIGINT, SIGTERM and SIGHUP (installed by `main`).
 pub fn on_signal() {
+    stop(Stop::Signal);
+}
+
+/// Ends the run because the reader of stdout went away (see [`super::stdout`]).
+pub(super) fn on_stdout_closed() {
+    stop(Stop::StdoutClosed);
+}
+
+fn stop(why: Stop) {
     let mut state = lock();
     while state.phase == Phase::Committing {
         state = COMMIT_ENDED.wait(state).unwrap_or_else(|e| e.into_inner());
     }
-    match action(&state.phase) {
+    match action(why, &state.phase) {
         Action::Discard => {
             for t in &state.temporaries {
                 let _ = std::fs::remove_file(t);
             }
-            say("rotacc: interrupted; no output written");
-            std::process::exit(130);
+            match why {
+                Stop::Signal => say("rotacc: interrupted; no output written"),
+                Stop::StdoutClosed => say(&format!("rotacc: {}", crate::record::RecordError::StdoutClosed)),
+            }
+            std::process::exit(if why == Stop::Signal { 130 } else { 1 });
         }
         Action::Report(what) => {
             say(&format!("rotacc: interrupted after writing {what}"));
@@ -123,9 +148,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_signal_discards_only_before_the_commit_and_reports_only_after_it() {
-        assert_eq!(action(&Phase::Running), Action::Discard);
-        assert_eq!(action(&Phase::Committed("a.rrd".into())), Action::Report("a.rrd".into()));
-        assert_eq!(action(&Phase::Ending), Action::Ignore);
+    fn a_stop_discards_only_before_the_commit_and_a_signal_reports_after_it() {
+        for stop in [Stop::Signal, Stop::StdoutClosed] {
+            assert_eq!(action(stop, &Phase::Running), Action::Discard);
+            assert_eq!(action(stop, &Phase::Ending), Action::Ignore);
+        }
+        assert_eq!(action(Stop::Signal, &Phase::Committed("a.rrd".into())), Action::Report("a.rrd".into()));
+        assert_eq!(action(Stop::StdoutClosed, &Phase::Committed("a.rrd".into())), Action::Ignore);
     }
 }

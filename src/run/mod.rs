@@ -7,6 +7,7 @@ pub mod interrupt;
 pub mod paths;
 mod progress;
 pub mod staged;
+mod stdout;
 pub mod summary;
 
 pub use interrupt::{end, on_signal, say};
@@ -54,6 +55,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let mut recording_file = plan.recording.as_ref().map(Staged::create).transpose()?;
     let mut summary_file = plan.summary.as_ref().map(Staged::create).transpose()?;
     let recording = open_recording(&options, recording_file.as_ref())?;
+    if options.outputs.stdout {
+        stdout::watch();
+    }
     if let Some(rec) = &recording {
         record::log_static_scene(rec, &options.parameters, &options.sweep.raster, &options.scales)?;
     }
