@@ -113,8 +113,17 @@ fn outputs_that_are_the_same_file_are_refused_before_computing() {
         assert_eq!(f.status.code(), Some(2), "{}", f.stderr);
         assert!(one_line(&f).ends_with("are the same file"), "{}", f.stderr);
     }
+    // A file that is this run's stdout (a pipe here), as /dev/stdout is, with --stdout.
+    std::os::unix::fs::symlink("/proc/self/fd/1", dir.path().join("stdout")).unwrap();
+    let f = run(
+        &[&SMALL[..], &["--no-file", "--stdout", "--summary", &format!("{d}/stdout")]].concat(),
+        Duration::from_secs(10),
+    );
+    assert_eq!(f.status.code(), Some(2), "{}", f.stderr);
+    assert!(one_line(&f).ends_with("and --stdout are the same file"), "{}", f.stderr);
+    assert!(f.stdout.is_empty());
     assert!(is_earlier(&rrd));
-    assert_eq!(names(dir.path()), ["hard.rrd", "keep.json", "keep.rrd", "soft.rrd"]);
+    assert_eq!(names(dir.path()), ["hard.rrd", "keep.json", "keep.rrd", "soft.rrd", "stdout"]);
 }
 
 #[test]
@@ -438,19 +447,20 @@ fn silent_server() -> (String, std::thread::JoinHandle<()>) {
 #[test]
 fn a_viewer_that_never_answers_or_is_not_there_does_not_stop_the_file() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out.rrd");
+    let (out, summary) = (dir.path().join("out.rrd"), dir.path().join("s.json"));
     let (silent, _server) = silent_server();
     // A port nobody listens on: bound, then closed.
     let absent =
         format!("rerun+http://{}/proxy", std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap());
     for url in [silent, absent.clone()] {
-        let args =
-            ["-q", "--pixels", "31", "--sigma", "0,120", "--viewer-timeout", "0.5", "-o", s(&out), "--connect", &url];
-        let f = run(&args, Duration::from_secs(15));
+        let args = ["-q", "--pixels", "31", "--sigma", "0,120", "--viewer-timeout", "0.5", "--connect", &url];
+        let f = run(&[&args[..], &["-o", s(&out), "--summary", s(&summary)]].concat(), Duration::from_secs(15));
         assert_eq!(f.status.code(), Some(1), "{url}: {}", f.stderr);
         assert!(one_line(&f).starts_with(&format!("rotacc: cannot stream to the viewer at {url}: ")), "{}", f.stderr);
         assert!(complete(&out), "{url}: the recording was not written");
+        assert!(std::fs::read_to_string(&summary).unwrap().contains("\"slices\""), "{url}: no summary");
         std::fs::remove_file(&out).unwrap();
+        std::fs::remove_file(&summary).unwrap();
     }
     // With the viewer as the only output, its failure ends the run.
     let f = run(&["--no-file", "--viewer-timeout", "0.5", "--connect", &absent], Duration::from_secs(15));
