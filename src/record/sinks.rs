@@ -107,13 +107,16 @@ impl Recording {
             encoded.push((stdout, Bytes::Stdout));
         }
         let mut viewers = Vec::new();
+        let mut urls = Vec::new();
         if sinks.spawn {
             let viewer = rerun::spawn(&rerun::SpawnOptions::default()).map_err(RecordError::Spawn)?;
-            let url = format!("rerun+http://127.0.0.1:{}/proxy", viewer.port);
-            viewers.push(Viewer::start(&url, parse_url(&url)?, sinks.viewer_timeout));
+            urls.push(format!("rerun+http://127.0.0.1:{}/proxy", viewer.port));
         }
-        if let Some(url) = sinks.connect {
-            viewers.push(Viewer::start(url, parse_url(url)?, sinks.viewer_timeout));
+        urls.extend(sinks.connect.map(str::to_owned));
+        for url in &urls {
+            let viewer = Viewer::start(url, parse_url(url)?, sinks.viewer_timeout)
+                .map_err(|e| RecordError::Viewer { url: url.clone(), why: e.to_string() })?;
+            viewers.push(viewer);
         }
         let mut out: Vec<Box<dyn LogSink>> = Vec::new();
         out.extend(encoded.iter().map(|(e, _)| Box::new(EncodedSink(e.clone())) as Box<dyn LogSink>));

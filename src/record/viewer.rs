@@ -33,24 +33,24 @@ pub(super) struct Viewer {
 }
 
 impl Viewer {
-    /// Starts streaming to the viewer at `url` (checked by [`super::sinks::parse_url`]).
-    pub(super) fn start(url: &str, uri: rerun::external::re_uri::ProxyUri, timeout: Duration) -> Arc<Self> {
+    /// Starts streaming to the viewer at `uri`, named `url` in messages.
+    pub(super) fn start(
+        url: &str,
+        uri: rerun::external::re_uri::ProxyUri,
+        timeout: Duration,
+    ) -> std::io::Result<Arc<Self>> {
         let grpc = Arc::new(GrpcSink::new(uri));
         let (queue, commands) = std::sync::mpsc::sync_channel(QUEUE);
         let worker = grpc.clone();
         // Never joined: a thread blocked on a viewer that reads nothing is left to the end of the process.
-        std::thread::Builder::new()
-            .name("rotacc_viewer".into())
-            .spawn(move || serve(worker, &commands, timeout))
-            .map(drop)
-            .unwrap_or_else(|e| panic!("cannot start a thread: {e}"));
-        Arc::new(Viewer {
+        std::thread::Builder::new().name("rotacc_viewer".into()).spawn(move || serve(worker, &commands, timeout))?;
+        Ok(Arc::new(Viewer {
             url: url.to_owned(),
             timeout,
             queue,
             grpc: Mutex::new(Some(grpc)),
             failure: Mutex::new(None),
-        })
+        }))
     }
 
     /// The URL streamed to.
@@ -144,6 +144,17 @@ impl Viewer {
             self.request(Command::Close, "close the stream");
         }
         self.failure.lock().unwrap_or_else(|e| e.into_inner()).clone().map_or(Ok(()), Err)
+    }
+}
+
+impl Drop for Viewer {
+    /// Dropping a `GrpcSink` waits for the viewer to answer, possibly forever: if this handle
+    /// holds the last one (a run that failed before [`Viewer::close`]), it goes on a thread
+    /// of its own, left to the end of the process.
+    fn drop(&mut self) {
+        if let Some(grpc) = self.grpc.get_mut().unwrap_or_else(|e| e.into_inner()).take() {
+            let _ = std::thread::Builder::new().name("rotacc_viewer_drop".into()).spawn(move || drop(grpc));
+        }
     }
 }
 

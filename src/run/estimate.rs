@@ -122,6 +122,9 @@ pub fn free_space(dir: &Path) -> std::io::Result<f64> {
 
 /// Three significant digits, in kB, MB, GB or TB.
 fn bytes(b: f64) -> String {
+    if b < 1e3 {
+        return format!("{b:.0} B");
+    }
     let (v, unit) = [(1e12, "TB"), (1e9, "GB"), (1e6, "MB")]
         .into_iter()
         .find(|(u, _)| b >= *u)

@@ -224,7 +224,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let victim = dir.path().join("victim");
         std::fs::write(&victim, b"untouched").unwrap();
-        // The names of the old scheme, for every likely process id, point at the victim.
+        // Predictable names (`.NAME.partial-PID`, this process's and others') point at the victim.
         for pid in [std::process::id(), 1, 2] {
             std::os::unix::fs::symlink(&victim, dir.path().join(format!(".out.rrd.partial-{pid}"))).unwrap();
         }
