@@ -238,6 +238,17 @@ fn a_full_disk_fails_the_run_at_any_byte_and_keeps_the_earlier_recording() {
         assert!(is_earlier(&out), "{short} bytes short: the earlier recording was replaced");
         no_temporary(fs.path());
     }
+    // The summary on the full disk, the recording elsewhere: neither is replaced.
+    let (dir, rrd, _) = earlier();
+    let summary = fs.path().join("s.json");
+    std::fs::write(&summary, b"earlier").unwrap();
+    fs.leave_free(0);
+    let f = run(&[&SMALL[..], &["-o", s(&rrd), "--summary", s(&summary)]].concat(), Duration::from_secs(30));
+    assert_eq!(f.status.code(), Some(1), "{}", f.stderr);
+    assert!(one_line(&f).contains("No space left on device"), "{}", f.stderr);
+    assert!(is_earlier(&rrd) && is_earlier(&summary));
+    no_temporary(dir.path());
+    no_temporary(fs.path());
 }
 
 #[test]
