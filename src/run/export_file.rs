@@ -1,5 +1,6 @@
-//! `--export`: the Parquet table written slice by slice into a staged file, moved onto its
-//! target once the footer is written (see [`super::staged`]).
+//! `--export`: the Parquet table written slice by slice into its staged output (see
+//! [`super::staged`]), its footer written once the last slice is in; the output is synced
+//! and put in place with the others.
 
 use super::staged::Staged;
 use crate::export::ParquetExport;
@@ -7,34 +8,31 @@ use crate::options::Parameters;
 use crate::sweep::Slice;
 use anyhow::{Context, Result};
 use std::fs::File;
-use std::path::Path;
+use std::path::PathBuf;
 
-/// The table and the file it is staged in.
-pub(super) struct ExportFile {
+/// The table being written, and the output's name as given (for messages).
+pub(super) struct ExportTable {
     table: ParquetExport<File>,
-    file: Staged,
+    name: PathBuf,
 }
 
-impl ExportFile {
-    /// Starts the table for `target`.
-    pub(super) fn create(target: &Path, parameters: &Parameters) -> Result<Self> {
-        let file = Staged::new(target)?;
-        let temp = File::create(file.temp()).with_context(|| format!("cannot create {}", file.temp().display()))?;
+impl ExportTable {
+    /// Starts the table in the staged output `file`.
+    pub(super) fn create(file: &Staged, parameters: &Parameters) -> Result<Self> {
+        let name = file.name().to_path_buf();
         let table =
-            ParquetExport::new(temp, parameters).with_context(|| format!("cannot start {}", target.display()))?;
-        Ok(ExportFile { table, file })
+            ParquetExport::new(file.file()?, parameters).with_context(|| format!("cannot start {}", name.display()))?;
+        Ok(ExportTable { table, name })
     }
 
     /// Appends the rows of `slice`.
     pub(super) fn write(&mut self, slice: &Slice) -> Result<()> {
-        self.table.write_slice(slice).with_context(|| format!("cannot write {}", self.file.temp().display()))
+        self.table.write_slice(slice).with_context(|| format!("cannot write {}", self.name.display()))
     }
 
-    /// Completes the table and moves it onto the target.
-    pub(super) fn commit(self) -> Result<()> {
-        let context = || format!("cannot write {}", self.file.temp().display());
-        let temp = self.table.finish().with_context(context)?;
-        temp.sync_all().with_context(context)?;
-        self.file.commit()
+    /// Writes the footer: the table is complete.
+    pub(super) fn finish(self) -> Result<()> {
+        let name = self.name;
+        self.table.finish().map(drop).with_context(|| format!("cannot write {}", name.display()))
     }
 }
