@@ -104,6 +104,16 @@ impl Parameters {
         }
     }
 
+    /// What the recording shows, as the viewer's list of recordings names it: the robot, the
+    /// joint errors, the method and the slices.
+    pub fn recording_name(&self) -> String {
+        let slices = match self.sigma_deg.as_slice() {
+            [one] => format!("σ {one}°"),
+            many => format!("{} slices, σ {}° to {}°", many.len(), many[0], many[many.len() - 1]),
+        };
+        format!("Agile Eye, ε ±{}°, {}, {slices}", self.eps_deg, self.method)
+    }
+
     /// A stable id: equal parameters give equal recordings (thread count excluded: results
     /// do not depend on it).
     pub fn recording_id(&self) -> String {

@@ -303,7 +303,7 @@ fn recording_snapshot_with_compare_and_all_modes() {
 
 /// The entity paths of the README's table of the recording, as regular expressions: `{a,b}`
 /// alternatives, `<label>` any one path part, the leading `/` of the recorded paths (the
-/// first column's code spans with a `/` in them).
+/// first column's code spans with a `/` in them, or the properties' `__` root).
 fn documented_paths() -> Vec<(String, regex_lite::Regex)> {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let section = readme.split("### The recording").nth(1).expect("a recording section");
@@ -311,7 +311,7 @@ fn documented_paths() -> Vec<(String, regex_lite::Regex)> {
     let mut out = Vec::new();
     for row in table.lines().filter(|l| l.starts_with("| `")) {
         let cell = row.split('|').nth(1).unwrap();
-        for pattern in cell.split('`').skip(1).step_by(2).filter(|p| p.contains('/')) {
+        for pattern in cell.split('`').skip(1).step_by(2).filter(|p| p.contains('/') || p.starts_with("__")) {
             let mut re = String::from("^/");
             let mut rest = pattern;
             while let Some(c) = rest.chars().next() {
@@ -377,6 +377,17 @@ fn the_recording_opens_paused_with_each_slice_named_on_its_maps() {
         }
     }
     assert_eq!(states, [rerun::blueprint::components::PlayState::Paused as u8], "play states {states:?}");
+    // The recording is named, so that the viewer's list of sources does not say `<unknown>`.
+    let name_component = rerun::archetypes::RecordingInfo::descriptor_name().component;
+    let names: Vec<String> = chunks
+        .iter()
+        .filter(|c| c.entity_path() == &rerun::EntityPath::properties())
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Name>(name_component).flat_map(|v| v.to_vec()).collect::<Vec<_>>()
+        })
+        .map(|n| n.to_string())
+        .collect();
+    assert_eq!(names, ["Agile Eye, ε ±0.02°, grid, 2 slices, σ 0° to 120°"]);
     let titles = texts(&chunks, "/polar/slice", rerun::Points2D::descriptor_labels().component);
     assert_eq!(titles.get(&0).map(Vec::as_slice), Some(["σ = 0°".to_owned()].as_slice()));
     assert_eq!(titles.get(&120).map(Vec::as_slice), Some(["σ = 120°".to_owned()].as_slice()));

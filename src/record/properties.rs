@@ -1,11 +1,15 @@
-//! The recording's properties: the parameters as stated.
+//! The recording's properties: its name and the parameters as stated.
 
 use super::{At, RecordError, Recording};
 use crate::options::Parameters;
 use rerun::EntityPath;
 
-/// The parameters as the recording's properties, `__properties/parameters`.
+/// The recording's name (`__properties`, which the viewer lists it by), and the parameters as
+/// its properties, `__properties/parameters`.
 pub(super) fn log_properties(rec: &Recording, p: &Parameters) -> Result<(), RecordError> {
+    // The builder's recording_name is sent only with a default recording id: logged here.
+    let name = rerun::archetypes::RecordingInfo::update_fields().with_name(p.recording_name());
+    rec.log(EntityPath::properties(), At::Static, &name)?;
     let mut values = rerun::AnyValues::default()
         .with_component::<rerun::components::Text>("sigma_deg", [format!("{:?}", p.sigma_deg)])
         .with_component::<rerun::components::Scalar>("theta_max_deg", [p.theta_max_deg])
