@@ -157,7 +157,7 @@ pub struct SweepArgs {
     /// Upper limit on the work `certified` spends per pixel and measure (regions of the
     /// joint-error box analysed). More certifies more pixels next to singularities, and takes
     /// longer; pixels it does not close within --tol are reported uncertified.
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 65536, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
     /// map set per working mode under `modes/<label>/` (and `+++` in `maps/`).

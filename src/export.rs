@@ -21,17 +21,13 @@ use std::sync::Arc;
 /// `parameters` object in JSON.
 pub const PARAMETERS_KEY: &str = "rotacc.parameters";
 
-/// The status of a pixel: `outside`, `singular`, or for a valid one `certified` or
-/// `uncertified` (certifying methods) or `sampled` (grid, corners).
+/// The status of a pixel: `outside`, `singular`, or for a valid one `certified`,
+/// `singular_in_box` or `unresolved` (certifying methods) or `sampled` (grid, corners).
 pub fn status(p: &Pixel) -> &'static str {
     match p {
         Pixel::Outside => "outside",
         Pixel::Singular => "singular",
-        Pixel::Valid(m) => match m.certified {
-            None => "sampled",
-            Some(true) => "certified",
-            Some(false) => "uncertified",
-        },
+        Pixel::Valid(m) => m.status.map_or("sampled", |s| s.name()),
     }
 }
 

@@ -37,7 +37,7 @@ fn certified_is_never_below_the_grid() {
                 for (ce, ge) in [(c.alpha, g.alpha), (c.beta, g.beta)] {
                     let upper = ce.upper.unwrap();
                     assert!(upper >= ge.value * (1.0 - 1e-12), "pixel {i}: upper {upper:e} below grid {:e}", ge.value);
-                    if c.certified == Some(true) {
+                    if c.is_certified() {
                         assert!(upper >= ce.value);
                         assert!(upper - ce.value <= 1e-4 * ce.value * (1.0 + 1e-9), "gap above tol at {i}");
                         assert!(
@@ -50,7 +50,7 @@ fn certified_is_never_below_the_grid() {
                 }
             }
         }
-        certified_pixels += valid(&cert).iter().filter(|(_, m)| m.certified == Some(true)).count();
+        certified_pixels += valid(&cert).iter().filter(|(_, m)| m.is_certified()).count();
     }
     assert!(certified_pixels > 1000, "only {certified_pixels} certified pixels");
 }
@@ -67,13 +67,13 @@ fn dense_sampling_never_beats_the_upper_bound() {
         let cert = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
         let hard = |i: usize| match cert.pixels.get(i) {
             Some(Pixel::Singular) => true,
-            Some(Pixel::Valid(m)) => m.certified == Some(false),
+            Some(Pixel::Valid(m)) => !m.is_certified(),
             _ => false,
         };
         let width = p.raster.pixels;
         for (k, (i, m)) in valid(&cert).into_iter().enumerate() {
             let next_to_hard = [i.wrapping_sub(1), i + 1, i.wrapping_sub(width), i + width].into_iter().any(hard);
-            if m.certified != Some(true) || !(k % 23 == 0 || m.evaluations > 8 || next_to_hard) {
+            if !m.is_certified() || !(k % 23 == 0 || m.evaluations > 8 || next_to_hard) {
                 continue;
             }
             bisected += (m.evaluations > 8) as usize;
@@ -112,11 +112,13 @@ fn near_singularities_pixels_are_flagged_not_certified() {
     let p = params(61, 0.01);
     let cert = sweep_slice(&p, 120, &Certified::default(), &|_| {});
     let stats = cert.stats();
-    let uncertified = stats.uncertified.unwrap();
-    assert!(uncertified > 0 && uncertified < stats.pixels.valid / 2, "{uncertified} of {}", stats.pixels.valid);
+    let counts = stats.pixels.status.unwrap();
+    let open = counts.singular_in_box + counts.unresolved;
+    assert!(counts.unresolved > 0 && open < stats.pixels.valid / 2, "{counts:?} of {}", stats.pixels.valid);
+    assert_eq!(counts.certified + open, stats.pixels.valid);
     for (_, m) in valid(&cert) {
-        if m.certified == Some(false) {
-            // An uncertified pixel still reports a value attained in the box and a larger bound.
+        if m.status == Some(rotacc::sweep::Status::Unresolved) {
+            // An unresolved pixel still reports a value attained in the box and a larger bound.
             assert!(m.alpha.upper.unwrap() >= m.alpha.value && m.beta.upper.unwrap() >= m.beta.value);
         }
     }
@@ -173,7 +175,7 @@ fn small_budgets_still_search() {
         }
         searched += 1;
         if let Ok(max) = m.maximize(&n) {
-            certified += (max.certified == Some(true)) as usize;
+            certified += max.is_certified() as usize;
         }
     }
     assert!(searched > 20 && certified > 0, "{certified} of {searched} searched pixels certified");
@@ -181,14 +183,18 @@ fn small_budgets_still_search() {
 
 #[test]
 fn the_slice_note_gives_the_worst_pixels_their_status() {
-    // At sigma = 120 the worst pixels lie next to the C- curves, where the gap stays open.
+    // At sigma = 120 the worst pixels lie next to the C- curves, where some joint error of
+    // the box drives the robot through a singularity: the note says so and gives the witness.
     let p = params(41, 0.01);
     let stats = sweep_slice(&p, 120, &Certified::default(), &|_| {}).stats();
     let worst = stats.worst_alpha.as_ref().unwrap();
-    assert_eq!(worst.certified, Some(false), "{worst:?}");
+    assert_eq!(worst.status, Some("singular_in_box"), "{worst:?}");
+    assert_eq!(worst.upper_deg, Some(f64::INFINITY), "{worst:?}");
+    let witness = worst.witness_deg.expect("a singular-in-box pixel keeps its witness");
+    assert!(witness.iter().all(|q| q.abs() <= 0.01 + 1e-12), "{witness:?}");
     let note = rotacc::record::slice_markdown(&stats);
     let line = note.lines().find(|l| l.starts_with("Worst α:")).unwrap();
-    assert!(line.contains("uncertified: a lower bound") && !line.contains("corner"), "{line}");
+    assert!(line.contains("singular in the box: no finite maximum"), "{line}");
     let certified = note.lines().find(|l| l.starts_with("Worst certified α:")).unwrap();
     assert!(certified.ends_with(", certified."), "{certified}");
 }

@@ -166,10 +166,15 @@ fn sweep_summary_has_the_documented_schema() {
     }
     assert_eq!(slices[2]["sigma_deg"], 120.0);
     // A sampling method proves nothing: its worst pixels carry no status of their own.
-    for key in ["certified", "upper_deg"] {
+    for key in ["status", "upper_deg", "witness_deg"] {
         assert!(slices[0]["worst_alpha"].get(key).is_none(), "{key}");
     }
-    assert!(slices[0].get("worst_certified").is_none());
+    for key in ["worst_certified", "worst_singular_in_box", "gap"] {
+        assert!(slices[0].get(key).is_none(), "{key}");
+    }
+    for key in ["certified", "singular_in_box", "unresolved"] {
+        assert!(slices[0]["pixels"].get(key).is_none(), "{key}");
+    }
     assert_eq!(v["parameters"]["compare"], false);
 }
 
@@ -196,7 +201,7 @@ fn torsions_are_written_as_the_whole_numbers_they_are() {
 #[test]
 fn headline_figures_carry_their_status() {
     let tol = 1e-4;
-    // At sigma = 0 the worst pixel of the 21 x 21 map is next to a singularity and uncertified;
+    // At sigma = 0 the worst pixel of the 21 x 21 map is next to a singularity and unresolved;
     // at 30 every pixel is certified.
     let dir = tempfile::tempdir().unwrap();
     let sum = dir.path().join("s.json");
@@ -211,15 +216,15 @@ fn headline_figures_carry_their_status() {
     let (open, closed) = (&v["slices"][0], &v["slices"][1]);
     for key in ["alpha", "beta"] {
         let (worst, best_proven) = (&open[format!("worst_{key}")], &open["worst_certified"][key]);
-        assert_eq!(worst["certified"], false, "{key}");
+        assert_eq!(worst["status"], "unresolved", "{key}");
         assert!(worst.get("upper_deg").is_some(), "{key}: an unbounded pixel's bound is null, not absent");
-        assert_eq!(best_proven["certified"], true);
+        assert_eq!(best_proven["status"], "certified");
         let (value, proven) = (worst["value_deg"].as_f64().unwrap(), best_proven["value_deg"].as_f64().unwrap());
         assert!(proven < value, "{key}: {proven} against {value}");
         let upper = best_proven["upper_deg"].as_f64().unwrap();
         assert!(upper >= proven && upper <= proven * (1.0 + tol) * (1.0 + 1e-12), "{key}: {upper} {proven}");
         let worst = &closed[format!("worst_{key}")];
-        assert_eq!(worst["certified"], true, "{key}");
+        assert_eq!(worst["status"], "certified", "{key}");
         assert_eq!(closed["worst_certified"][key], *worst, "{key}: the worst pixel is the worst certified one");
     }
     let report = String::from_utf8(out).unwrap();
@@ -227,7 +232,7 @@ fn headline_figures_carry_their_status() {
     let (first, second) = (lines.iter().position(|l| l.starts_with("σ =    0°")).unwrap(), lines.len() - 1);
     assert!(first > 0 && report.contains("max certified: proven to within --tol"), "no legend: {report}");
     let proven = open["worst_certified"]["alpha"]["value_deg"].as_f64().unwrap();
-    assert!(lines[first].contains(&format!("uncertified (certified max {proven:.4}°)")), "{}", lines[first]);
+    assert!(lines[first].contains(&format!("unresolved (certified max {proven:.4}°)")), "{}", lines[first]);
     assert!(lines[second].contains("α_max: max 0.2371° certified"), "{}", lines[second]);
 }
 
@@ -272,12 +277,14 @@ fn the_default_method_is_certified() {
     let v = summary(&sum);
     assert_eq!(v["parameters"]["method"], "certified");
     assert_eq!(v["parameters"]["tol"], 1e-4);
-    assert_eq!(v["parameters"]["budget"], 256);
+    assert_eq!(v["parameters"]["budget"], 65536);
     assert!(v["parameters"]["samples"].is_null());
     let s = &v["slices"][0];
-    // A few pixels next to the singular crosses are left uncertified, and counted.
-    let (uncertified, valid) = (s["uncertified"].as_u64().unwrap(), s["pixels"]["valid"].as_u64().unwrap());
-    assert!(uncertified < valid / 20, "{uncertified} of {valid}");
+    // Every valid pixel has one of the three statuses; a few next to the singular crosses
+    // stay unresolved.
+    let n = |k: &str| s["pixels"][k].as_u64().unwrap();
+    assert_eq!(n("certified") + n("singular_in_box") + n("unresolved"), n("valid"));
+    assert!(n("unresolved") < n("valid") / 20 && n("certified") > n("valid") / 2, "{}", s["pixels"]);
 }
 
 #[test]
@@ -541,7 +548,7 @@ fn at_the_lower_eps_limit_bounds_hold_and_the_amplification_is_accurate() {
         let samples = slice_at(EPS_MIN_DEG, sigma, &Grid { samples: 7 });
         for (i, (b, s)) in bounds.iter().zip(&samples).enumerate() {
             if let (Pixel::Valid(b), Pixel::Valid(s)) = (b, s)
-                && b.certified == Some(true)
+                && b.is_certified()
             {
                 assert!(s.alpha.value <= b.alpha.upper.unwrap(), "sigma {sigma} pixel {i}: alpha above its bound");
                 assert!(s.beta.value <= b.beta.upper.unwrap(), "sigma {sigma} pixel {i}: beta above its bound");
@@ -653,20 +660,30 @@ fn the_export_holds_every_pixel_as_the_summary_counts_them() {
         let count = |what: &str| rows.clone().filter(|&i| status[i].as_deref() == Some(what)).count() as u64;
         assert_eq!(count("outside"), slice["pixels"]["outside"].as_u64().unwrap());
         assert_eq!(count("singular"), slice["pixels"]["singular"].as_u64().unwrap());
-        assert_eq!(count("uncertified"), slice["uncertified"].as_u64().unwrap());
-        assert_eq!(count("certified") + count("uncertified"), slice["pixels"]["valid"].as_u64().unwrap());
+        for what in ["certified", "singular_in_box", "unresolved"] {
+            assert_eq!(count(what), slice["pixels"][what].as_u64().unwrap(), "{what}");
+        }
+        assert_eq!(
+            count("certified") + count("singular_in_box") + count("unresolved"),
+            slice["pixels"]["valid"].as_u64().unwrap()
+        );
         for (j, i) in rows.clone().enumerate() {
             assert_eq!((sigma[i], pixel[i], row[i] * p as i64 + col[i]), (s, j as i64, j as i64), "row {i}");
-            assert_eq!(alpha[i].is_some(), matches!(status[i].as_deref(), Some("certified" | "uncertified")));
+            assert_eq!(
+                alpha[i].is_some(),
+                matches!(status[i].as_deref(), Some("certified" | "singular_in_box" | "unresolved"))
+            );
             assert!(upper[i].is_none_or(|u| u >= alpha[i].unwrap()), "row {i}");
         }
         let max = rows.clone().filter_map(|i| alpha[i]).fold(f64::NEG_INFINITY, f64::max);
         assert_eq!(max, slice["alpha_max_deg"]["max"].as_f64().unwrap(), "the summary's maximum, to the bit");
         let worst = &slice["worst_alpha"];
         let i = rows.start + worst["pixel"].as_u64().unwrap() as usize;
-        assert_eq!((alpha[i], upper[i]), (worst["value_deg"].as_f64(), worst["upper_deg"].as_f64()));
+        // JSON has no infinity: a singular-in-box pixel's upper bound is null there.
+        let finite_upper = upper[i].filter(|u| u.is_finite());
+        assert_eq!((alpha[i], finite_upper), (worst["value_deg"].as_f64(), worst["upper_deg"].as_f64()));
         assert_eq!((phi[i], theta[i]), (worst["tt_deg"][0].as_f64(), worst["tt_deg"][1].as_f64()));
-        assert_eq!(status[i].as_deref() == Some("certified"), worst["certified"] == true);
+        assert_eq!(status[i].as_deref(), worst["status"].as_str());
         assert_eq!(t.strings("alpha_location")[i].as_deref(), worst["location"].as_str());
         let offset = |n: usize| t.f64s(&format!("alpha_offset{n}_deg"))[i];
         assert_eq!(

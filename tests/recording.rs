@@ -222,25 +222,30 @@ fn the_decode_check_catches_a_truncated_recording() {
 fn certified_recording_has_gap_maps_within_tolerance() {
     let (_dir, _, chunks, _) = recorded_with(&["--method", "certified"]);
     let entities: std::collections::BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
-    for e in ["/maps/alpha_gap", "/maps/beta_gap", "/stats/uncertified_pixels"] {
-        assert!(entities.contains(e), "{e} missing");
+    let counts = ["/stats/certified_pixels", "/stats/singular_in_box_pixels", "/stats/unresolved_pixels"];
+    for e in ["/maps/alpha_gap", "/maps/beta_gap", "/legend/mask", "/legend/mask_labels"].iter().chain(&counts) {
+        assert!(entities.contains(*e), "{e} missing");
     }
-    let uncertified: f64 = chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == "/stats/uncertified_pixels")
-        .flat_map(|c| {
-            c.iter_component::<rerun::components::Scalar>(rerun::Scalars::descriptor_scalars().component)
-                .flat_map(|v| v.to_vec())
-                .collect::<Vec<_>>()
-        })
-        .map(|s| s.0.0)
-        .sum();
+    let count = |entity: &str| -> f64 {
+        chunks
+            .iter()
+            .filter(|c| c.entity_path().to_string() == entity)
+            .flat_map(|c| {
+                c.iter_component::<rerun::components::Scalar>(rerun::Scalars::descriptor_scalars().component)
+                    .flat_map(|v| v.to_vec())
+                    .collect::<Vec<_>>()
+            })
+            .map(|s| s.0.0)
+            .sum()
+    };
+    let unresolved = count("/stats/unresolved_pixels");
     for map in ["/maps/alpha_gap", "/maps/beta_gap"] {
         let gaps = depth_maps(&chunks, map);
         assert_eq!(gaps.len(), 2);
         let above = gaps.values().flatten().filter(|g| g.is_finite() && **g > 1e-4 * 1.0001).count();
-        // Every pixel above the tolerance is one of the counted uncertified pixels.
-        assert!(above as f64 <= uncertified, "{map}: {above} pixels above tol, {uncertified} uncertified");
+        // Every finite gap above the tolerance is one of the counted unresolved pixels (a
+        // singular-in-box pixel's gap is infinite).
+        assert!(above as f64 <= unresolved, "{map}: {above} pixels above tol, {unresolved} unresolved");
         assert!(gaps.values().flatten().filter(|g| g.is_finite()).count() > 1000);
     }
 }

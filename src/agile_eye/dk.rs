@@ -85,6 +85,44 @@ pub fn mode_products(w: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3]) -> [f64; 3] {
 /// (the input left the mode's sign-product class: a singularity was crossed). No allocation.
 #[inline(always)]
 pub fn solve_platform_axes(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([Vector3<f64>; 3], f64)> {
+    let (v, p) = legs_1_and_3_matched(w, signs)?;
+    // Legs 1 and 3 were matched; leg 2's sign is then fixed by the solution family.
+    if p[1] * signs[1] <= 0.0 {
+        return None;
+    }
+    let min_sine = (p[0] * signs[0]).min(p[1] * signs[1]).min(p[2] * signs[2]);
+    Some((v, min_sine))
+}
+
+/// The closed form's answer where no non-trivial solution lies in a working mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutsideMode {
+    /// `min_i |u_i x v_i|`, the four solutions' distance to a leg singularity (they share it).
+    pub leg_sine: f64,
+    /// The smallest of the lengths the closed form divides by (`|c|`, and the cross product
+    /// that completes the frame): the computed axes err by about `2^-52` over it.
+    pub conditioning: f64,
+}
+
+/// Where no non-trivial solution for intermediate axes `w` lies in working mode `signs`:
+/// the four lie in the modes of the other sign product (and the trivial ones in none, every
+/// leg singular). `None` where one lies in that mode or the closed form degenerates.
+pub fn outside_mode(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<OutsideMode> {
+    let (v, p) = legs_1_and_3_matched(w, signs)?;
+    if !(p[1] * signs[1] < 0.0) {
+        return None;
+    }
+    let frame = v[2].cross(&w[0]).norm().max(v[2].cross(&w[1]).norm());
+    Some(OutsideMode {
+        leg_sine: p[0].abs().min(p[1].abs()).min(p[2].abs()),
+        conditioning: nontrivial_root(w).norm().min(frame),
+    })
+}
+
+/// The non-trivial solution for `w` whose legs 1 and 3 are in the working mode `signs`, and
+/// its products `w_i . (u_i x v_i)`; `None` where the closed form degenerates.
+#[inline(always)]
+fn legs_1_and_3_matched(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([Vector3<f64>; 3], [f64; 3])> {
     let c = nontrivial_root(w);
     let nc = c.norm();
     if !(nc > DK_DEGENERATE) {
@@ -100,12 +138,7 @@ pub fn solve_platform_axes(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([
     let flip = if (w[0].z * v1.y - w[0].y * v1.z) * signs[0] < 0.0 { -1.0 } else { 1.0 };
     let v = [v1 * flip, v2 * flip, v3];
     let p = mode_products(w, &v);
-    // Legs 1 and 3 were matched; leg 2's sign is then fixed by the solution family.
-    if p[1] * signs[1] <= 0.0 {
-        return None;
-    }
-    let min_sine = (p[0] * signs[0]).min(p[1] * signs[1]).min(p[2] * signs[2]);
-    Some((v, min_sine))
+    Some((v, p))
 }
 
 /// The four non-trivial solutions for joints `q`, each with its working mode.

@@ -144,7 +144,11 @@ fn side_column() -> Vertical {
                 .into(),
             TimeSeriesView::new("Pixel counts over σ")
                 .with_origin("/stats")
-                .with_contents(["+ /stats/singular_pixels", "+ /stats/uncertified_pixels"])
+                .with_contents([
+                    "+ /stats/singular_pixels",
+                    "+ /stats/singular_in_box_pixels",
+                    "+ /stats/unresolved_pixels",
+                ])
                 .into(),
         ])
         .into(),

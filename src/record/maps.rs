@@ -1,9 +1,9 @@
 //! The maps of a slice as images: `maps/*` and `modes/*`.
 
-use super::{At, CLASS_CORNER, ColorScales, RecordError, Recording};
+use super::{At, CLASS_CORNER, ColorScales, RecordError, Recording, colors};
 use crate::agile_eye::WorkingMode;
 use crate::sweep::modes::ModeMaps;
-use crate::sweep::{Pixel, Slice};
+use crate::sweep::{Pixel, Slice, Status};
 
 /// A `p x p` map as a depth image, viridis over `[0, range_max]`.
 pub(super) fn depth_image(values: &[f32], p: usize, range_max: f64) -> rerun::DepthImage {
@@ -41,19 +41,28 @@ fn log_gap_maps(rec: &Recording, at: At, gap_max: f64, slice: &Slice) -> Result<
 }
 
 /// `maps/mask`. The viewer paints NaN depth with the colour map's first colour: an opaque
-/// mask covers it (dark outside the disc, grey at singular pixels), transparent elsewhere.
+/// mask covers it (dark outside the disc, grey at singular pixels). It also marks a certifying
+/// method's pixels that are not certified: opaque at those whose box holds a singularity (no
+/// finite maximum to show), hatched over the values attained at the unresolved ones;
+/// transparent elsewhere.
 fn log_mask(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
-    let p = slice.raster.pixels as u32;
-    let mask: Vec<u8> = slice
-        .pixels
-        .iter()
-        .flat_map(|px| match px {
-            Pixel::Outside => [18, 18, 18, 255],
-            Pixel::Singular => [128, 128, 128, 255],
-            Pixel::Valid(_) => [0, 0, 0, 0],
-        })
-        .collect();
-    rec.log("maps/mask", at, &rerun::Image::from_rgba32(mask, [p, p]).with_opacity(0.99).with_draw_order(-5.0))
+    let p = slice.raster.pixels;
+    let mask: Vec<u8> = slice.pixels.iter().enumerate().flat_map(|(i, px)| mask_color(px, i % p + i / p)).collect();
+    let size = [p as u32, p as u32];
+    rec.log("maps/mask", at, &rerun::Image::from_rgba32(mask, size).with_opacity(0.99).with_draw_order(-5.0))
+}
+
+/// The mask's colour of a pixel, `parity` its column plus row (every other pixel hatched).
+fn mask_color(px: &Pixel, parity: usize) -> [u8; 4] {
+    match px {
+        Pixel::Outside => colors::OUTSIDE,
+        Pixel::Singular => colors::NOMINAL_SINGULAR,
+        Pixel::Valid(m) => match m.status {
+            Some(Status::SingularInBox { .. }) => colors::SINGULAR_IN_BOX,
+            Some(Status::Unresolved) if parity.is_multiple_of(2) => colors::UNRESOLVED,
+            _ => [0, 0, 0, 0],
+        },
+    }
 }
 
 /// `maps/argmax/{alpha,beta}`: where in the box each maximum lies, as class ids.
@@ -63,8 +72,8 @@ fn log_argmax_maps(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordE
             .pixels
             .iter()
             .map(|px| match px {
-                // An uncertified pixel's argmax is not known: no class.
-                Pixel::Valid(m) if m.certified != Some(false) => {
+                // A pixel not certified has no known argmax: no class.
+                Pixel::Valid(m) if m.status.is_none() || m.is_certified() => {
                     CLASS_CORNER + (if alpha { m.alpha.location } else { m.beta.location }) as u8
                 }
                 _ => 0,

@@ -66,6 +66,11 @@ mod colors {
     pub const ACTUAL: [u8; 3] = [255, 150, 40];
     pub const BASE: [u8; 3] = [170, 170, 170];
     pub const LABEL: [u8; 4] = [255, 255, 255, 255];
+    /// The mask's classes (`maps/mask`), named by the legend.
+    pub const OUTSIDE: [u8; 4] = [18, 18, 18, 255];
+    pub const NOMINAL_SINGULAR: [u8; 4] = [128, 128, 128, 255];
+    pub const SINGULAR_IN_BOX: [u8; 4] = [170, 40, 120, 255];
+    pub const UNRESOLVED: [u8; 4] = [255, 255, 255, 150];
 }
 
 /// The static part: the parameters as properties, the polar frame, the legend, the argmax

@@ -131,13 +131,15 @@ pub fn slice_markdown(s: &SliceStats) -> String {
 /// proven upper one (an uncertified pixel's location is that of the attained point only).
 fn worst_markdown(w: Option<&Worst>) -> String {
     let Some(w) = w else { return "no valid pixel".to_owned() };
-    let status = match (w.certified, w.upper_deg) {
-        (Some(true), _) => format!(", {}, certified", w.location),
-        (Some(false), Some(u)) if u.is_finite() => {
-            format!(", uncertified: a lower bound, the maximum is at most {u:.4}°")
-        }
-        (Some(false), _) => ", uncertified: a lower bound, the box could not be bounded".to_owned(),
-        (None, _) => format!(", {} (sampled)", w.location),
+    let status = match (w.status, w.upper_deg, w.witness_deg) {
+        (Some("certified"), ..) => format!(", {}, certified", w.location),
+        (Some("singular_in_box"), _, Some(q)) => format!(
+            ", singular in the box: no finite maximum (the joint offsets ({:+.4}°, {:+.4}°, {:+.4}°) lead to a singularity)",
+            q[0], q[1], q[2]
+        ),
+        (_, Some(u), _) if u.is_finite() => format!(", unresolved: a lower bound, the maximum is at most {u:.4}°"),
+        (Some(_), ..) => ", unresolved: a lower bound, the box could not be bounded".to_owned(),
+        (None, ..) => format!(", {} (sampled)", w.location),
     };
     format!(
         "{:.4}° at (φ, θ) = ({:.1}°, {:.1}°), joint offsets ({:+.4}°, {:+.4}°, {:+.4}°){status}",

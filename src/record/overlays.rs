@@ -75,7 +75,32 @@ pub(super) fn log_legend(rec: &Recording, raster: &Raster, scales: &ColorScales)
     let positions: Vec<[f32; 2]> = ticks.iter().map(|t| [left + (right - left) * *t as f32, y0 + h * 2.2]).collect();
     let mut labels: Vec<String> = ticks.iter().map(|t| format!("{:.3}°", max * t)).collect();
     labels[4] = format!("≥{:.3}°", max);
-    rec.log("legend/labels", At::Static, &text_labels(positions, labels, colors::LABEL, 46.0))
+    rec.log("legend/labels", At::Static, &text_labels(positions, labels, colors::LABEL, 46.0))?;
+    log_mask_legend(rec, raster, scales.gap_max.is_some())
+}
+
+/// `legend/mask` and `legend/mask_labels`: what the mask's colours mean, below the scale
+/// (the statuses only for a certifying method).
+fn log_mask_legend(rec: &Recording, raster: &Raster, certifying: bool) -> Result<(), RecordError> {
+    let p = raster.pixels as f32;
+    let (y, h) = (p * 1.16, p * 0.03);
+    let mut classes = vec![(colors::NOMINAL_SINGULAR, "singular")];
+    if certifying {
+        classes.extend([(colors::SINGULAR_IN_BOX, "singular in the box"), (colors::UNRESOLVED, "unresolved")]);
+    }
+    let x = |k: usize| p * (0.1 + 0.3 * k as f32);
+    let swatches: Vec<geometry::Strip2> = (0..classes.len()).map(|k| vec![[x(k), y], [x(k) + h, y]]).collect();
+    rec.log(
+        "legend/mask",
+        At::Static,
+        &rerun::LineStrips2D::new(swatches)
+            .with_colors(classes.iter().map(|(c, _)| *c))
+            .with_radii([rerun::Radius::new_scene_units(h / 2.0)])
+            .with_draw_order(45.0),
+    )?;
+    let positions: Vec<[f32; 2]> = (0..classes.len()).map(|k| [x(k) + h + 0.1 * p, y]).collect();
+    let names: Vec<String> = classes.iter().map(|(_, n)| n.to_string()).collect();
+    rec.log("legend/mask_labels", At::Static, &text_labels(positions, names, colors::LABEL, 46.0))
 }
 
 /// `polar/slice`: the slice's torsion in the disc's top left corner, on every map (the

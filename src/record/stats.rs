@@ -4,7 +4,7 @@ use super::{At, RecordError, Recording};
 use crate::sweep::SliceStats;
 
 /// Each series' path and name.
-const SERIES: [(&str, &str); 8] = [
+const SERIES: [(&str, &str); 10] = [
     ("stats/alpha_max_deg/max", "max α_max (deg)"),
     ("stats/alpha_max_deg/mean", "mean α_max (deg)"),
     ("stats/alpha_max_deg/log10_max", "log10 of max α_max (deg)"),
@@ -12,13 +12,18 @@ const SERIES: [(&str, &str); 8] = [
     ("stats/beta_max_deg/mean", "mean β_max (deg)"),
     ("stats/beta_max_deg/log10_max", "log10 of max β_max (deg)"),
     ("stats/singular_pixels", "singular pixels"),
-    ("stats/uncertified_pixels", "uncertified pixels"),
+    ("stats/certified_pixels", "certified pixels"),
+    ("stats/singular_in_box_pixels", "singular-in-the-box pixels"),
+    ("stats/unresolved_pixels", "unresolved pixels"),
 ];
 
-/// The series' names, static; `stats/uncertified_pixels` only for a certifying method.
+/// The series counting pixels by status: a certifying method's only.
+const STATUS_SERIES: [&str; 3] = ["stats/certified_pixels", "stats/singular_in_box_pixels", "stats/unresolved_pixels"];
+
+/// The series' names, static; the status counts only for a certifying method.
 pub(super) fn log_series_names(rec: &Recording, certified: bool) -> Result<(), RecordError> {
     for (path, name) in SERIES {
-        if path == "stats/uncertified_pixels" && !certified {
+        if STATUS_SERIES.contains(&path) && !certified {
             continue;
         }
         rec.log(path, At::Static, &rerun::SeriesLines::new().with_names([name]))?;
@@ -36,7 +41,9 @@ pub(super) fn log_stats(rec: &Recording, at: At, stats: &SliceStats) -> Result<(
         stats.beta_max_deg.mean,
         stats.beta_max_deg.max.log10(),
         stats.pixels.singular as f64,
-        stats.uncertified.map_or(f64::NAN, |u| u as f64),
+        stats.pixels.status.map_or(f64::NAN, |c| c.certified as f64),
+        stats.pixels.status.map_or(f64::NAN, |c| c.singular_in_box as f64),
+        stats.pixels.status.map_or(f64::NAN, |c| c.unresolved as f64),
     ];
     for ((path, _), v) in SERIES.into_iter().zip(values) {
         if v.is_finite() {

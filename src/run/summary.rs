@@ -95,11 +95,12 @@ impl From<&ModesSlice> for ModesFigures {
 const REPORT_HEADER: &str = "\
 α_max, β_max: the largest tilt and torsion of the camera axis over the joint-error box at each pixel; \
 max and mean over the valid pixels, degrees.
-  max certified: proven to within --tol; max uncertified: attained at a pixel whose gap was not closed \
-(a lower bound there), followed by the largest over the certified pixels; max sampled: the largest sampled value \
-(grid, corners).
-  singular: pixels without a value; uncertified: valid pixels whose gap was not closed; argmax inside: share of \
-the pixels whose maximum lies strictly inside the box; last, the slice's sweep time.
+  max certified: proven to within --tol; max singular in the box: attained at a pixel whose box holds a \
+singularity (no finite maximum there); max unresolved: attained at a pixel whose gap stays open (a lower bound \
+there); either followed by the largest over the certified pixels; max sampled: the largest sampled value (grid, corners).
+  singular: pixels without a value (the nominal pose singular); then the certified, singular-in-the-box and \
+unresolved pixels; argmax inside: share of the pixels whose maximum lies strictly inside the box; last, the \
+slice's sweep time.
 ";
 
 /// The text report: the legend, then one line per slice.
@@ -110,12 +111,13 @@ pub fn report(slices: &[SliceSummary]) -> String {
 /// A slice's largest value of one measure, with its status: `max` over the valid pixels,
 /// `worst` its pixel, `certified` the worst certified pixel (certifying methods).
 fn headline(max: &Distribution, worst: &Option<Worst>, certified: Option<&Option<Worst>>) -> String {
-    let status = match worst.map(|w| (w.certified, certified)) {
+    let what = |s: &str| if s == "singular_in_box" { "singular in the box" } else { "unresolved" };
+    let status = match worst.map(|w| (w.status, certified)) {
         None => String::new(),
         Some((None, _)) => " sampled".to_owned(),
-        Some((Some(true), _)) => " certified".to_owned(),
-        Some((Some(false), Some(Some(c)))) => format!(" uncertified (certified max {:.4}°)", c.value_deg),
-        Some((Some(false), _)) => " uncertified (no pixel certified)".to_owned(),
+        Some((Some("certified"), _)) => " certified".to_owned(),
+        Some((Some(s), Some(Some(c)))) => format!(" {} (certified max {:.4}°)", what(s), c.value_deg),
+        Some((Some(s), _)) => format!(" {} (no pixel certified)", what(s)),
     };
     format!("max {:.4}°{status}", max.max)
 }
@@ -124,8 +126,13 @@ impl SliceSummary {
     /// The slice's line of the text report.
     pub fn report_line(&self) -> String {
         let s = &self.stats;
-        // Certified sweeps also count the pixels whose gap could not be closed.
-        let uncertified = s.uncertified.map_or(String::new(), |u| format!("  uncertified {u:>5}"));
+        // Certified sweeps also count the valid pixels by status.
+        let uncertified = s.pixels.status.map_or(String::new(), |c| {
+            format!(
+                "  certified {:>5} singular in box {:>5} unresolved {:>5}",
+                c.certified, c.singular_in_box, c.unresolved
+            )
+        });
         let certified = s.worst_certified.as_ref();
         format!(
             "σ = {:>4}°  α_max: {} mean {:.4}°  β_max: {} mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",

@@ -38,12 +38,7 @@ impl Best {
             let offsets = at.map(&offset);
             Extremum { value: angle_of_tan2_half(t2), offsets, location: BoxLocation::of(&offsets, eps), upper: None }
         };
-        PixelMax {
-            alpha: extremum(self.a2, self.at_a),
-            beta: extremum(self.b2, self.at_b),
-            evaluations,
-            certified: None,
-        }
+        PixelMax { alpha: extremum(self.a2, self.at_a), beta: extremum(self.b2, self.at_b), evaluations, status: None }
     }
 }
 

@@ -35,9 +35,42 @@ pub struct PixelMax {
     pub beta: Extremum,
     /// Direct-kinematics evaluations spent.
     pub evaluations: u64,
-    /// For certifying methods: whether both gaps were closed to the tolerance. `None` for
-    /// methods that only sample the box.
-    pub certified: Option<bool>,
+    /// For certifying methods: what was proven of the pixel. `None` for methods that only
+    /// sample the box.
+    pub status: Option<Status>,
+}
+
+impl PixelMax {
+    /// Both maxima proven to within the tolerance.
+    pub fn is_certified(&self) -> bool {
+        self.status == Some(Status::Certified)
+    }
+}
+
+/// What a certifying method proved about a pixel's box of joint errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status {
+    /// Both gaps closed to the tolerance: `upper - value <= tol value` for alpha and beta.
+    Certified,
+    /// Some joint error of the box drives the robot from the nominal pose into a
+    /// singularity: at `witness` (joint offsets, radians) the direct kinematics has no
+    /// solution in the nominal's working mode, so the branch continuous from the nominal must
+    /// meet a singularity on the way there. The errors have no finite worst case; the values
+    /// are those attained elsewhere in the box.
+    SingularInBox { witness: [f64; 3] },
+    /// Neither: the gap stays open; the values are attained, the bounds proven.
+    Unresolved,
+}
+
+impl Status {
+    /// `"certified"`, `"singular_in_box"` or `"unresolved"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Status::Certified => "certified",
+            Status::SingularInBox { .. } => "singular_in_box",
+            Status::Unresolved => "unresolved",
+        }
+    }
 }
 
 /// A way of maximising alpha and beta over the joint-error box of a nominal pose.

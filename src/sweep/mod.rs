@@ -20,7 +20,7 @@ pub mod worst_pose;
 pub use certified::Certified;
 pub use grid::{Corners, Grid};
 pub use joint_box::BoxLocation;
-pub use method::{Extremum, Maximizer, PixelMax};
+pub use method::{Extremum, Maximizer, PixelMax, Status};
 pub use nominal::{LeftAssemblyMode, Nominal};
 pub use raster::Raster;
 pub use stats::SliceStats;

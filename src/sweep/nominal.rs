@@ -1,7 +1,7 @@
 //! A nominal pose prepared for evaluating the error pair of perturbed poses: the one place
 //! where every method solves the direct kinematics of a sample and measures it.
 
-use crate::agile_eye::dk::solve_platform_axes;
+use crate::agile_eye::dk::{outside_mode, solve_platform_axes};
 use crate::agile_eye::ik::intermediate_axes_closing;
 use crate::agile_eye::{base_axis, platform_axes};
 use nalgebra::{Rotation3, Vector3};
@@ -75,6 +75,14 @@ pub struct LeftAssemblyMode;
 /// Below this `min |u_i x v_i|` at a sample the pixel counts as singular.
 pub const SAMPLE_SINGULAR_SINE: f64 = 1e-9;
 
+/// A sample proves that its box holds a singularity where the closed form puts it outside
+/// the nominal's working mode with every leg at least this far from singular, and the closed
+/// form at least [`WITNESS_CONDITIONING`] from degenerate: the computed products
+/// `w_i . (u_i x v_i)` then err by about `2^-52 / 1e-6`, four orders of magnitude below them,
+/// so their signs, and the working modes of the four solutions, are certain.
+pub const WITNESS_SINE: f64 = 1e-9;
+pub const WITNESS_CONDITIONING: f64 = 1e-6;
+
 impl Nominal {
     /// Prepares the nominal pose `r0` in working mode `signs`, with the unit axis of symmetry
     /// `axis` in the platform frame. Its intermediate axes are the inverse kinematics',
@@ -139,6 +147,18 @@ impl Nominal {
     pub fn error_at(&self, dq: &[f64; 3]) -> Result<(f64, f64), LeftAssemblyMode> {
         let (a2, b2) = self.half_tangents_sq(&self.axes(dq))?;
         Ok((angle_of_tan2_half(a2), angle_of_tan2_half(b2)))
+    }
+
+    /// Whether the intermediate axes `w` (of joint offsets of the box) prove that the box holds
+    /// a singularity: the DK has no solution there in the nominal's working mode, with the
+    /// margins of [`WITNESS_SINE`] and [`WITNESS_CONDITIONING`]. Along the segment of joint
+    /// offsets from the nominal to them, the DK's branch continuous from the nominal would
+    /// otherwise stay in that mode (its products `w_i . (u_i x v_i)` change sign only through a
+    /// leg singularity) and reach a solution there (it can be continued wherever `A` is
+    /// regular): so it meets a singularity on the way.
+    pub(crate) fn crosses_singularity(&self, w: &[Vector3<f64>; 3]) -> bool {
+        outside_mode(w, &self.signs)
+            .is_some_and(|o| o.leg_sine >= WITNESS_SINE && o.conditioning >= WITNESS_CONDITIONING)
     }
 
     /// The part of `x` normal to the nominal axis of symmetry, `x - d0 (d0 . x)`: for the

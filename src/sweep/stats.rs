@@ -1,6 +1,6 @@
 //! Per-slice statistics of the maps: what the summary JSON and the recording report.
 
-use super::{BoxLocation, Extremum, Pixel, Slice};
+use super::{BoxLocation, Extremum, Pixel, Slice, Status};
 use serde::Serialize;
 
 /// `max`, `mean` and `median` of one map over the valid pixels, degrees.
@@ -40,22 +40,30 @@ pub struct Worst {
     /// Where in the box those offsets lie. Where the pixel is not certified, the maximum
     /// itself may lie elsewhere.
     pub location: &'static str,
-    /// Certifying methods only: whether the pixel's gap was closed, so that `value_deg` is
-    /// its maximum to within the tolerance.
+    /// Certifying methods only: the pixel's status, `certified` (`value_deg` is its maximum to
+    /// within the tolerance), `singular_in_box` (no finite maximum) or `unresolved`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub certified: Option<bool>,
+    pub status: Option<&'static str>,
     /// Certifying methods only: the proven upper bound of the pixel's maximum, degrees;
-    /// infinite (JSON `null`) where the box could not be bounded.
+    /// infinite (JSON `null`) where the box could not be bounded or holds a singularity.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub upper_deg: Option<f64>,
+    /// `singular_in_box` only: joint offsets of the box, degrees, at which the direct
+    /// kinematics has no solution in the nominal's working mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub witness_deg: Option<[f64; 3]>,
 }
 
 impl Worst {
     /// The maximum `e` at pixel `pixel` of `slice`, a valid pixel.
     fn at(slice: &Slice, pixel: usize, e: &Extremum) -> Self {
         let [phi, theta, _] = slice.tt_at(pixel).expect("valid pixels are inside the disc").to_degrees();
-        let certified = match &slice.pixels[pixel] {
-            Pixel::Valid(m) => m.certified,
+        let status = match &slice.pixels[pixel] {
+            Pixel::Valid(m) => m.status,
+            _ => None,
+        };
+        let witness_deg = match status {
+            Some(Status::SingularInBox { witness }) => Some(witness.map(f64::to_degrees)),
             _ => None,
         };
         Worst {
@@ -65,8 +73,9 @@ impl Worst {
             value_deg: e.value.to_degrees(),
             joint_offsets_deg: e.offsets.map(f64::to_degrees),
             location: e.location.name(),
-            certified,
+            status: status.map(|s| s.name()),
             upper_deg: e.upper.map(f64::to_degrees),
+            witness_deg,
         }
     }
 }
@@ -81,7 +90,29 @@ fn tt_with_whole_sigma<S: serde::Serializer>(tt: &[f64; 3], s: S) -> Result<S::O
 pub struct PixelCounts {
     pub valid: usize,
     pub outside: usize,
+    /// Pixels whose nominal pose, or (sampling methods) a sample, is singular: no value.
     pub singular: usize,
+    /// Certifying methods only: the valid pixels by status (they add up to `valid`).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub status: Option<StatusCounts>,
+}
+
+/// The valid pixels of a certifying method by status.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct StatusCounts {
+    pub certified: usize,
+    pub singular_in_box: usize,
+    pub unresolved: usize,
+}
+
+impl StatusCounts {
+    fn add(&mut self, s: &Status) {
+        match s {
+            Status::Certified => self.certified += 1,
+            Status::SingularInBox { .. } => self.singular_in_box += 1,
+            Status::Unresolved => self.unresolved += 1,
+        }
+    }
 }
 
 /// How many pixels had their maximum at a corner, on an edge, on a face, inside the box.
@@ -131,15 +162,16 @@ pub struct SliceStats {
     /// are proven (`None` where no pixel is certified).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub worst_certified: Option<ByMeasure<Option<Worst>>>,
+    /// Certifying methods only: per measure, the singular-in-box pixel of the largest attained
+    /// value, with its witness (`None` where there is none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub worst_singular_in_box: Option<ByMeasure<Option<Worst>>>,
     pub pixels: PixelCounts,
     pub argmax: ByMeasure<LocationCounts>,
     /// Direct-kinematics evaluations spent on the slice.
     pub evaluations: u64,
-    /// Certifying methods only: valid pixels whose gap could not be closed to the tolerance
-    /// within the budget (their maps hold the attained lower bound).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub uncertified: Option<usize>,
-    /// Certifying methods only: the relative gaps `(upper - lower) / lower` over the valid pixels.
+    /// Certifying methods only: the relative gaps `(upper - lower) / lower` over the certified
+    /// and the unresolved pixels (a singular-in-box pixel's is infinite by definition).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gap: Option<ByMeasure<Distribution>>,
 }
@@ -152,11 +184,10 @@ struct Tally {
     alphas_deg: Vec<f64>,
     betas_deg: Vec<f64>,
     worst: ByMeasure<Option<(usize, Extremum)>>,
-    /// The worst among the pixels a certifying method certified.
+    /// The worst among the pixels a certifying method certified, and among the singular-in-box ones.
     worst_certified: ByMeasure<Option<(usize, Extremum)>>,
+    worst_singular: ByMeasure<Option<(usize, Extremum)>>,
     evaluations: u64,
-    /// `Some` once a certifying method's pixel is seen.
-    uncertified: Option<usize>,
     gaps: ByMeasure<Vec<f64>>,
 }
 
@@ -169,14 +200,16 @@ impl Tally {
         };
         self.counts.valid += 1;
         self.evaluations += m.evaluations;
-        if let Some(certified) = m.certified {
-            *self.uncertified.get_or_insert(0) += usize::from(!certified);
-            self.gaps.alpha.extend(m.alpha.relative_gap());
-            self.gaps.beta.extend(m.beta.relative_gap());
+        if let Some(status) = &m.status {
+            self.counts.status.get_or_insert_default().add(status);
+            if !matches!(status, Status::SingularInBox { .. }) {
+                self.gaps.alpha.extend(m.alpha.relative_gap());
+                self.gaps.beta.extend(m.beta.relative_gap());
+            }
         }
         // Where a certifying method could not certify a pixel, where its maximum lies is not
         // known: such pixels are left out of the location counts.
-        if m.certified != Some(false) {
+        if m.status.is_none() || m.is_certified() {
             self.argmax.alpha.add(m.alpha.location);
             self.argmax.beta.add(m.beta.location);
         }
@@ -189,9 +222,14 @@ impl Tally {
         };
         keep(&mut self.worst.alpha, &m.alpha);
         keep(&mut self.worst.beta, &m.beta);
-        if m.certified == Some(true) {
-            keep(&mut self.worst_certified.alpha, &m.alpha);
-            keep(&mut self.worst_certified.beta, &m.beta);
+        let by_status = match m.status {
+            Some(Status::Certified) => Some(&mut self.worst_certified),
+            Some(Status::SingularInBox { .. }) => Some(&mut self.worst_singular),
+            _ => None,
+        };
+        if let Some(worst) = by_status {
+            keep(&mut worst.alpha, &m.alpha);
+            keep(&mut worst.beta, &m.beta);
         }
     }
 }
@@ -204,6 +242,10 @@ impl SliceStats {
             t.add(index, p);
         }
         let describe = |w: Option<(usize, Extremum)>| w.map(|(pixel, e)| Worst::at(slice, pixel, &e));
+        let certifying = t.counts.status.is_some();
+        let by_measure = |w: &ByMeasure<Option<(usize, Extremum)>>| {
+            certifying.then(|| ByMeasure { alpha: describe(w.alpha), beta: describe(w.beta) })
+        };
         let gaps = &mut t.gaps;
         SliceStats {
             sigma_deg: slice.sigma_deg,
@@ -211,18 +253,15 @@ impl SliceStats {
             beta_max_deg: Distribution::of(&mut t.betas_deg),
             worst_alpha: describe(t.worst.alpha),
             worst_beta: describe(t.worst.beta),
-            worst_certified: t.uncertified.map(|_| ByMeasure {
-                alpha: describe(t.worst_certified.alpha),
-                beta: describe(t.worst_certified.beta),
-            }),
+            worst_certified: by_measure(&t.worst_certified),
+            worst_singular_in_box: by_measure(&t.worst_singular),
             pixels: t.counts,
             argmax: t.argmax,
             evaluations: t.evaluations,
-            gap: t.uncertified.map(|_| ByMeasure {
+            gap: certifying.then(|| ByMeasure {
                 alpha: Distribution::of(&mut gaps.alpha),
                 beta: Distribution::of(&mut gaps.beta),
             }),
-            uncertified: t.uncertified,
         }
     }
 }

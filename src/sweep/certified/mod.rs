@@ -33,12 +33,15 @@ mod truncated_box;
 mod twist;
 mod whole_box;
 
-use super::method::{Maximizer, PixelMax};
+use super::grid::Grid;
+use super::joint_box::VERTEX_SIGNS;
+use super::method::{Maximizer, PixelMax, Status};
 use super::nominal::{LeftAssemblyMode, Nominal};
 use cache::EnclosureCache;
 use enclosure::Enclosure;
 use measure::Measure;
 use pixel::Sampler;
+use region::Region;
 use search::{Bracket, Goal, ascend, search};
 use tilt::Tilt;
 use twist::Twist;
@@ -71,7 +74,7 @@ impl Maximizer for Certified {
         }
         match settle_whole_box(&px) {
             WholeBox::Settled(pixel) => Ok(pixel),
-            WholeBox::Open(root) => self.search_pixel(&px, root.as_ref()),
+            WholeBox::Open(root) => Ok(self.search_pixel(&px, root.as_ref())),
         }
     }
 }
@@ -85,30 +88,81 @@ pub fn settled_on_whole_box(n: &Nominal) -> bool {
 }
 
 impl Certified {
-    /// The branch and bound of each measure, from the whole box's enclosure `root`. Where a
-    /// measure's search gives up, the pixel is uncertified, and the rest is spent on one
-    /// region per measure: their corners' values.
-    fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> Result<PixelMax, LeftAssemblyMode> {
+    /// The branch and bound of each measure, from the whole box's enclosure `root`. The box's
+    /// corners are solved first: one that proves a singularity in the box settles the status,
+    /// as does a sample of the searches that does. Where a measure's search gives up, the rest
+    /// is spent on one region per measure: their corners' values.
+    fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> PixelMax {
+        for s in VERTEX_SIGNS {
+            let _ = px.sample(Region::whole(px.eps()).vertex(s));
+        }
+        if let Some(witness) = px.witness() {
+            return singular_in_box(px, witness);
+        }
         let mut cache = EnclosureCache::default();
         let goal = |budget: usize, floor: f64| Goal { budget, tol: self.tol, floor };
         let budget_after = |b: &Bracket| if b.converged { self.budget } else { 1 };
-        let a = search(px, &mut cache, root, &Tilt, goal(self.budget, f64::NEG_INFINITY))?;
-        let a = polish(px, root, a, &Tilt);
+        let a = polish(px, root, search(px, &mut cache, root, &Tilt, goal(self.budget, f64::NEG_INFINITY)), &Tilt);
         let budget = budget_after(&a);
-        let plus = search(px, &mut cache, root, &Twist::UP, goal(budget, f64::NEG_INFINITY))?;
-        let plus = polish(px, root, plus, &Twist::UP);
-        let minus = search(px, &mut cache, root, &Twist::DOWN, goal(budget.min(budget_after(&plus)), plus.lower))?;
+        let plus =
+            polish(px, root, search(px, &mut cache, root, &Twist::UP, goal(budget, f64::NEG_INFINITY)), &Twist::UP);
+        let minus = search(px, &mut cache, root, &Twist::DOWN, goal(budget.min(budget_after(&plus)), plus.lower));
+        if let Some(witness) = px.witness() {
+            return singular_in_box(px, witness);
+        }
         // Twisting the other way matters only if it can beat the first way.
         let minus = if minus.upper > plus.lower { polish(px, root, minus, &Twist::DOWN) } else { minus };
         let beta = if minus.lower > plus.lower { minus } else { plus };
         let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + self.tol);
-        let alpha_lower = px.sample(a.at)?.alpha();
+        // Where nothing was attained (every sample failed), the nominal's zero.
+        let alpha_at = if a.lower.is_finite() { a.at } else { [0.0; 3] };
+        let alpha_lower = px.sample(alpha_at).map_or(0.0, |s| s.alpha());
         let alpha_upper = if a.upper <= a.lower { alpha_lower } else { Tilt.radians(a.upper).max(alpha_lower) };
-        let alpha = (alpha_lower, a.at, alpha_upper);
-        Ok(px.result(alpha, (beta.lower, beta.at, beta_upper), a.converged && beta_converged))
+        let (alpha, beta) = ((alpha_lower, alpha_at, alpha_upper), (beta.lower.max(0.0), beta.at, beta_upper));
+        if a.converged && beta_converged {
+            return px.result(alpha, beta, Status::Certified);
+        }
+        unresolved(px, alpha, beta)
     }
 }
+
+/// A pixel whose box holds a singularity: no finite maximum (upper bounds infinite); the
+/// values are the largest over the box's corners that could be solved (the nominal's zero
+/// where none could).
+fn singular_in_box(px: &Sampler, witness: [f64; 3]) -> PixelMax {
+    let (mut alpha, mut beta) = ((0.0, [0.0; 3], f64::INFINITY), (0.0, [0.0; 3], f64::INFINITY));
+    for s in VERTEX_SIGNS {
+        let at = Region::whole(px.eps()).vertex(s);
+        let Ok(sample) = px.sample(at) else { continue };
+        if sample.alpha() > alpha.0 {
+            alpha = (sample.alpha(), at, f64::INFINITY);
+        }
+        if sample.tau().abs() > beta.0 {
+            beta = (sample.tau().abs(), at, f64::INFINITY);
+        }
+    }
+    px.result(alpha, beta, Status::SingularInBox { witness })
+}
+
+/// A pixel whose gaps stay open: its values raised, where the paper's grid (`GRID_FLOOR`
+/// samples per joint) solves every sample, to the grid's maxima, so that it is never below
+/// the paper's method.
+fn unresolved(px: &Sampler, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64)) -> PixelMax {
+    let mut pixel = px.result(alpha, beta, Status::Unresolved);
+    if let Ok(grid) = (Grid { samples: GRID_FLOOR }).maximize(px.n) {
+        for (own, grid) in [(&mut pixel.alpha, grid.alpha), (&mut pixel.beta, grid.beta)] {
+            if grid.value > own.value {
+                (own.value, own.offsets, own.location) = (grid.value, grid.offsets, grid.location);
+            }
+        }
+        pixel.evaluations += grid.evaluations;
+    }
+    pixel
+}
+
+/// Samples per joint of the grid an unresolved pixel is never below: the paper's.
+const GRID_FLOOR: usize = 11;
 
 /// Where a search closed its gap but did not prove its maximum at a point, its attained
 /// value is raised uphill, so that it is never below any sample of the box near it (the
@@ -143,12 +197,9 @@ mod tests {
                 let px = Sampler::new(&n);
                 let other = match settle_whole_box(&px) {
                     WholeBox::Settled(p) => p,
-                    WholeBox::Open(root) => match m.search_pixel(&px, root.as_ref()) {
-                        Ok(p) => p,
-                        Err(_) => continue,
-                    },
+                    WholeBox::Open(root) => m.search_pixel(&px, root.as_ref()),
                 };
-                if other.certified != Some(true) {
+                if !other.is_certified() {
                     continue;
                 }
                 for (t, o) in [(model.alpha, other.alpha), (model.beta, other.beta)] {

@@ -5,7 +5,7 @@
 //! for more than once.
 
 use crate::sweep::joint_box::{BoxLocation, vertex_index};
-use crate::sweep::method::{Extremum, PixelMax};
+use crate::sweep::method::{Extremum, PixelMax, Status};
 use crate::sweep::nominal::{LeftAssemblyMode, Nominal, PoseMeasures, angle_of_tan2_half};
 use nalgebra::Vector3;
 use std::cell::{Cell, RefCell};
@@ -53,6 +53,9 @@ pub(super) struct Sampler<'n> {
     solves: Cell<u64>,
     /// The samples at the box's vertices, by [`vertex_index`].
     corners: RefCell<[Option<Sample>; 8]>,
+    /// The first sample that proved the box to hold a singularity
+    /// ([`Nominal::crosses_singularity`]).
+    witness: Cell<Option<[f64; 3]>>,
 }
 
 impl<'n> Sampler<'n> {
@@ -69,7 +72,14 @@ impl<'n> Sampler<'n> {
             cache.set(fresh);
             fresh
         });
-        Sampler { n, plus, minus, solves: Cell::new(0), corners: RefCell::new(Default::default()) }
+        Sampler {
+            n,
+            plus,
+            minus,
+            solves: Cell::new(0),
+            corners: RefCell::new(Default::default()),
+            witness: Cell::new(None),
+        }
     }
 
     /// The joint-error half-width.
@@ -115,13 +125,28 @@ impl<'n> Sampler<'n> {
         }
         let w = self.axes(&offsets);
         self.solves.set(self.solves.get() + 1);
-        let (v, m) = n.solve(&w)?;
+        let (v, m) = n.solve(&w).inspect_err(|_| self.note_failure(offsets, &w))?;
         Ok(Configuration { sample: Sample::new(offsets, m), w, v })
+    }
+
+    /// Keeps a failed sample's offsets as the witness of a singularity in the box, where it
+    /// is one (checked only on failure, off the hot path).
+    #[cold]
+    fn note_failure(&self, offsets: [f64; 3], w: &[Vector3<f64>; 3]) {
+        if self.witness.get().is_none() && self.n.crosses_singularity(w) {
+            self.witness.set(Some(offsets));
+        }
+    }
+
+    /// A joint offset of the box proven to lead the robot into a singularity, once a sample
+    /// has found one.
+    pub fn witness(&self) -> Option<[f64; 3]> {
+        self.witness.get()
     }
 
     /// The pixel's result from each measure's `(value, offsets, upper)`, radians, with the
     /// solves spent.
-    pub fn result(&self, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64), certified: bool) -> PixelMax {
+    pub fn result(&self, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64), status: Status) -> PixelMax {
         let eps = self.n.eps;
         let extremum = |(value, offsets, upper): (f64, [f64; 3], f64)| Extremum {
             value,
@@ -129,12 +154,7 @@ impl<'n> Sampler<'n> {
             location: BoxLocation::of(&offsets, eps),
             upper: Some(upper),
         };
-        PixelMax {
-            alpha: extremum(alpha),
-            beta: extremum(beta),
-            evaluations: self.solves.get(),
-            certified: Some(certified),
-        }
+        PixelMax { alpha: extremum(alpha), beta: extremum(beta), evaluations: self.solves.get(), status: Some(status) }
     }
 }
 

@@ -24,10 +24,13 @@ use crate::sweep::nominal::LeftAssemblyMode;
 use std::cell::Cell;
 use std::collections::BinaryHeap;
 
-/// A search whose bound is still above `STALL` times its attained value (in radians) after
-/// `1 / STALL_CHECK` of its budget gives up.
-const STALL: f64 = 3.0;
-const STALL_CHECK: usize = 16;
+/// A search checks its progress once it has analysed `FIRST_CHECK` regions, then each time
+/// it has doubled them: it goes on while its relative gap (in the measure's units), times
+/// `PROGRESS`, is no larger than at the last check. A search that converges divides its gap
+/// by about four at each doubling (its remainders are of second order in the regions'
+/// widths); one whose gap does not fall at all over a doubling would spend the rest in vain.
+const FIRST_CHECK: usize = 16;
+const PROGRESS: f64 = 1.0;
 /// A search that could enclose neither the whole box nor any of its eight halves (the first
 /// regions it analyses) gives up.
 const BOX_AND_HALVES: usize = 1 + 8;
@@ -57,26 +60,28 @@ pub(super) struct Goal {
 }
 
 /// Maximises `measure` over the box of `px`, from the whole box's enclosure `root` (`None`
-/// where that fails), sharing enclosures through `cache`. `Err` where a sample it needs is
-/// singular.
+/// where that fails), sharing enclosures through `cache`; it stops, unconverged, once a
+/// sample proves the box to hold a singularity ([`Sampler::witness`]).
 pub(super) fn search<M: Measure>(
     px: &Sampler,
     cache: &mut EnclosureCache,
     root: Option<&Enclosure>,
     measure: &M,
     goal: Goal,
-) -> Result<Bracket, LeftAssemblyMode> {
+) -> Bracket {
     let full = Region::whole(px.eps());
     // Most pixels are settled exactly on the whole box: no queue for them.
     if let Some(Ok(a)) = root.map(|e| measure.analyse(px, e, &full, f64::NEG_INFINITY))
         && a.exact
     {
-        return Ok(Bracket { lower: a.lower, at: a.at, upper: a.lower, converged: true });
+        return Bracket { lower: a.lower, at: a.at, upper: a.lower, converged: true };
     }
     let mut b = BranchAndBound::new(px, root, measure, goal);
     b.open.push(f64::INFINITY, full);
     while let Some((top_upper, top_index, top_region)) = b.open.pop() {
-        if b.done(top_upper, b.best.lower) || b.analysed >= goal.budget || b.stalled(top_upper) {
+        // A witness of a singularity in the box ends every search: there is no finite maximum.
+        let witnessed = px.witness().is_some();
+        if witnessed || b.done(top_upper, b.best.lower) || b.analysed >= goal.budget || b.stalled(top_upper) {
             b.open.restore(top_upper, top_index);
             break;
         }
@@ -100,6 +105,8 @@ struct BranchAndBound<'a, M> {
     best: Bracket,
     analysed: usize,
     enclosed: usize,
+    /// The gap at the last check of progress.
+    checked_gap: f64,
     /// The last attained value, its threshold `radians(attained) (1 + tol)` and that
     /// threshold's image under `own_units`: `radians` (an arcsine for the tilt) is then
     /// evaluated only for bounds within `MARGIN` of the threshold.
@@ -117,6 +124,7 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
             best: Bracket { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false },
             analysed: 0,
             enclosed: 0,
+            checked_gap: f64::INFINITY,
             limit: Cell::new((f64::NAN, f64::NAN, f64::NAN)),
         }
     }
@@ -148,14 +156,21 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
         self.measure.radians(upper) <= rad
     }
 
-    /// Whether the search cannot be closing: its bound still above `STALL` times what it
-    /// attained once it has spent `1 / STALL_CHECK` of its budget (one region at least), or
-    /// no region enclosed among the box and its halves.
-    fn stalled(&self, top_upper: f64) -> bool {
-        let radians = |x| self.measure.radians(x);
-        let far = !(radians(top_upper) <= STALL * radians(self.best.lower.max(self.goal.floor)));
-        (self.analysed == (self.goal.budget / STALL_CHECK).max(1) && far)
-            || (self.analysed == BOX_AND_HALVES && self.enclosed == 0)
+    /// Whether the search cannot be closing: no region enclosed among the box and its halves,
+    /// or a gap (times `PROGRESS`) larger than at the last check.
+    fn stalled(&mut self, top_upper: f64) -> bool {
+        if self.analysed == BOX_AND_HALVES && self.enclosed == 0 {
+            return true;
+        }
+        if self.analysed < FIRST_CHECK || !self.analysed.is_power_of_two() {
+            return false;
+        }
+        // In the measure's own units: the tilt's radians saturate at 90 deg.
+        let attained = self.best.lower.max(self.goal.floor);
+        let gap = (top_upper - attained) / attained;
+        let stalled = !(gap * PROGRESS <= self.checked_gap);
+        self.checked_gap = gap;
+        stalled
     }
 
     /// The bound at or below which a region needs no more than its bound: just inside the
@@ -228,24 +243,26 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
 
     /// The bracket: the largest bound still open (if any) against the attained value. Where
     /// the gap is not closed, the attained value is raised to the corners' (the grid's ends).
-    fn finish(mut self) -> Result<Bracket, LeftAssemblyMode> {
+    fn finish(mut self) -> Bracket {
         let best = self.best;
         let Some(top_upper) = self.open.peek_upper() else {
-            return Ok(Bracket { upper: best.lower, converged: true, ..best });
+            return Bracket { upper: best.lower, converged: true, ..best };
         };
         if self.done(top_upper, best.lower) {
-            return Ok(Bracket { upper: top_upper.max(best.lower), converged: true, ..best });
+            return Bracket { upper: top_upper.max(best.lower), converged: true, ..best };
         }
         let full = Region::whole(self.px.eps());
         for s in VERTEX_SIGNS {
             let at = full.vertex(s);
-            let v = self.measure.value(&self.px.sample(at)?);
+            // A corner that cannot be solved is no value (and perhaps a witness).
+            let Ok(sample) = self.px.sample(at) else { continue };
+            let v = self.measure.value(&sample);
             if v > self.best.lower {
                 self.best.lower = v;
                 self.best.at = at;
             }
         }
-        Ok(Bracket { upper: top_upper.max(self.best.lower), converged: false, ..self.best })
+        Bracket { upper: top_upper.max(self.best.lower), converged: false, ..self.best }
     }
 }
 

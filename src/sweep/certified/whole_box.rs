@@ -11,7 +11,7 @@ use super::refine::refine;
 use super::region::Region;
 use super::tilt::Tilt;
 use super::twist;
-use crate::sweep::method::PixelMax;
+use crate::sweep::method::{PixelMax, Status};
 
 /// What the whole box gives: the pixel, or the enclosure the search starts from (`None`
 /// where it fails). Built once per pixel and moved once: boxing the enclosure would cost an
@@ -56,5 +56,5 @@ fn settle(px: &Sampler, e: &Enclosure) -> Option<PixelMax> {
     let (plus, minus) = (px.sample(up).ok()?.tau(), -px.sample(down).ok()?.tau());
     let beta = if minus > plus { (minus, down) } else { (plus, up) };
     let alpha = px.sample(at).ok()?.alpha();
-    Some(px.result((alpha, at, alpha), (beta.0, beta.1, beta.0), true))
+    Some(px.result((alpha, at, alpha), (beta.0, beta.1, beta.0), Status::Certified))
 }

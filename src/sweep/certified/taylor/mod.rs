@@ -59,7 +59,7 @@ mod remainder;
 mod vertices;
 
 use super::pixel::Sampler;
-use crate::sweep::method::PixelMax;
+use crate::sweep::method::{PixelMax, Status};
 use expansion::Expansion;
 use vertices::AtVertex;
 
@@ -98,7 +98,7 @@ fn at_signs(h: &Quadratic, s: &PerAxis) -> f64 {
 /// finer ones leg by leg.
 pub(super) fn settle(px: &Sampler) -> Option<PixelMax> {
     let (twist, alpha) = maxima(px, false).or_else(|| maxima(px, true))?;
-    Some(px.result((alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), true))
+    Some(px.result((alpha.0, alpha.1, alpha.0), (twist.0, twist.1, twist.0), Status::Certified))
 }
 
 /// The twist's and the tilt's maxima with their vertices, from the model with the residual
