@@ -5,7 +5,9 @@ mod common;
 
 use rand::Rng;
 use rotacc::agile_eye::WorkingMode;
-use rotacc::sweep::{Certified, Grid, Maximizer, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice};
+use rotacc::sweep::{
+    Certified, Grid, Maximizer, Pixel, PixelMax, Raster, Slice, Status, SweepParams, nominal_at, sweep_slice,
+};
 
 fn params(pixels: usize, eps_deg: f64) -> SweepParams {
     SweepParams {
@@ -197,4 +199,131 @@ fn the_slice_note_gives_the_worst_pixels_their_status() {
     assert!(line.contains("singular in the box: no finite maximum"), "{line}");
     let certified = note.lines().find(|l| l.starts_with("Worst certified α:")).unwrap();
     assert!(certified.ends_with(", certified."), "{certified}");
+}
+
+/// The sweeps with pixels singular in the box: next to the singular crosses at sigma = 0
+/// and along the C- curves at sigma = 120, at joint errors of 0.1 and 1 deg.
+fn sweeps_with_singular_boxes() -> Vec<(SweepParams, Slice)> {
+    [(0.1, 120), (1.0, 0), (1.0, 120)]
+        .into_iter()
+        .map(|(eps_deg, sigma_deg)| {
+            let p = params(81, eps_deg);
+            let slice = sweep_slice(&p, sigma_deg, &Certified::default(), &|_| {});
+            (p, slice)
+        })
+        .collect()
+}
+
+fn witness(m: &PixelMax) -> Option<[f64; 3]> {
+    match m.status {
+        Some(Status::SingularInBox { witness }) => Some(witness),
+        _ => None,
+    }
+}
+
+#[test]
+fn every_witness_re_solved_independently_leaves_the_working_mode() {
+    // Re-solved by the public closed form (all four solutions, their modes read from the
+    // rotation) and tracked by Newton's method from the nominal pose along the segment of
+    // joint errors: no solution of the witness lies in the nominal's working mode, and the
+    // branch continued from the nominal is lost, leaves the mode or meets a leg singularity
+    // on the way (it may run into the trivial solutions, every leg singular).
+    let mut witnesses = 0;
+    for (p, slice) in sweeps_with_singular_boxes() {
+        for (i, m) in valid(&slice) {
+            let Some(dq) = witness(&m) else { continue };
+            witnesses += 1;
+            assert!(dq.iter().all(|d| d.abs() <= p.eps), "pixel {i}: witness {dq:?} outside the box");
+            let r0 = rotacc::agile_eye::orientation_from_tt(slice.tt_at(i).unwrap());
+            let q0 = rotacc::agile_eye::inverse_kinematics(&r0, p.mode).unwrap();
+            let q = [0, 1, 2].map(|k| q0[k] + dq[k]);
+            for s in rotacc::agile_eye::direct_kinematics(&q).unwrap() {
+                let residual = rotacc::agile_eye::closure_residuals(&q, &s.rotation).map(f64::abs);
+                assert!(residual.iter().all(|r| *r < 1e-12), "pixel {i}: not a solution, {residual:?}");
+                assert_ne!(s.mode, Some(p.mode), "pixel {i}: a solution of the witness {dq:?} lies in the mode");
+                let sine = rotacc::agile_eye::leg_sines(&s.rotation).into_iter().fold(f64::INFINITY, f64::min);
+                assert!(sine > 0.5 * rotacc::sweep::nominal::WITNESS_SINE, "pixel {i}: leg sine {sine:e}");
+            }
+            let steps = 2000;
+            let mut r = r0;
+            let singular = |r: &nalgebra::Rotation3<f64>| rotacc::agile_eye::leg_sines(r).iter().any(|s| *s < 1e-9);
+            let met = (1..=steps).any(|k| {
+                let t = k as f64 / steps as f64;
+                let qt = [0, 1, 2].map(|j| q0[j] + t * dq[j]);
+                match rotacc::agile_eye::direct_kinematics_newton(&qt, &r) {
+                    Ok(next) if !singular(&next) && rotacc::agile_eye::working_mode_of(&qt, &next) == Some(p.mode) => {
+                        r = next;
+                        false
+                    }
+                    _ => true,
+                }
+            });
+            assert!(met, "pixel {i}: Newton followed a regular branch to the witness {dq:?} inside the mode");
+        }
+    }
+    assert!(witnesses >= 20, "only {witnesses} witnesses");
+}
+
+#[test]
+fn dense_sampling_next_to_singular_boxes_never_beats_the_upper_bound() {
+    // The certified pixels nearest to those whose box holds a singularity (within three
+    // pixels; the closest are mostly unresolved): the branch exists over the whole box (every
+    // sample solves), and no sample, on a 9^3 grid or random, beats the bounds.
+    let mut rng = common::rng(42);
+    let mut checked = 0;
+    for (p, slice) in sweeps_with_singular_boxes() {
+        let width = p.raster.pixels as i64;
+        let at = |i: usize| (i as i64 / width, i as i64 % width);
+        let singular_boxes: Vec<(i64, i64)> =
+            valid(&slice).into_iter().filter(|(_, m)| witness(m).is_some()).map(|(i, _)| at(i)).collect();
+        for (i, m) in valid(&slice) {
+            let (row, col) = at(i);
+            let near = singular_boxes.iter().any(|&(r, c)| (r - row).abs().max((c - col).abs()) <= 3);
+            if !m.is_certified() || !near {
+                continue;
+            }
+            let n = nominal_at(slice.tt_at(i).unwrap(), p.eps, p.mode).unwrap();
+            let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
+            let mut check = |dq: [f64; 3]| {
+                let (a, b) = n.error_at(&dq).unwrap_or_else(|_| panic!("pixel {i}: no solution at {dq:?}"));
+                assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {a:e} above its bound {ua:e} at {dq:?}");
+                assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {b:e} above its bound {ub:e} at {dq:?}");
+            };
+            for _ in 0..3000 {
+                check([0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps)));
+            }
+            let k = 9;
+            for a in 0..k {
+                for b in 0..k {
+                    for c in 0..k {
+                        check([a, b, c].map(|x| Grid::offset(p.eps, x, k)));
+                    }
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 200, "only {checked} certified pixels near singular boxes");
+}
+
+#[test]
+fn no_pixel_is_below_the_papers_grid_even_at_ten_degrees() {
+    // At the largest joint errors accepted, most pixels are not certified: their values are
+    // never below the grid's (N = 11), and a certified pixel's bound is never below it.
+    let p = params(41, 10.0);
+    let cert = sweep_slice(&p, 0, &Certified::default(), &|_| {});
+    let grid = sweep_slice(&p, 0, &Grid { samples: 11 }, &|_| {});
+    let mut open = 0;
+    for (i, c) in valid(&cert) {
+        let Pixel::Valid(g) = grid.pixels[i] else { continue };
+        for (ce, ge) in [(c.alpha, g.alpha), (c.beta, g.beta)] {
+            if c.is_certified() {
+                assert!(ce.upper.unwrap() >= ge.value * (1.0 - 1e-12), "pixel {i}: bound below the grid");
+            } else {
+                assert!(ce.value >= ge.value, "pixel {i}: {:e} below the grid's {:e}", ce.value, ge.value);
+            }
+        }
+        open += !c.is_certified() as usize;
+    }
+    assert!(open > 500, "only {open} pixels not certified");
 }

@@ -99,8 +99,10 @@ pub fn solve_platform_axes(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([
 pub struct OutsideMode {
     /// `min_i |u_i x v_i|`, the four solutions' distance to a leg singularity (they share it).
     pub leg_sine: f64,
-    /// The smallest of the lengths the closed form divides by (`|c|`, and the cross product
-    /// that completes the frame): the computed axes err by about `2^-52` over it.
+    /// The product of the lengths the closed form divides by (`|c|`, and the cross product
+    /// that completes the frame): `c` has an absolute rounding error of a few units in
+    /// `2^-52`, which the two normalisations amplify by at most their product's inverse, so
+    /// the computed axes err by about `1e-15 / conditioning`.
     pub conditioning: f64,
 }
 
@@ -115,7 +117,7 @@ pub fn outside_mode(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<OutsideMo
     let frame = v[2].cross(&w[0]).norm().max(v[2].cross(&w[1]).norm());
     Some(OutsideMode {
         leg_sine: p[0].abs().min(p[1].abs()).min(p[2].abs()),
-        conditioning: nontrivial_root(w).norm().min(frame),
+        conditioning: nontrivial_root(w).norm() * frame,
     })
 }
 

@@ -76,11 +76,12 @@ pub struct LeftAssemblyMode;
 pub const SAMPLE_SINGULAR_SINE: f64 = 1e-9;
 
 /// A sample proves that its box holds a singularity where the closed form puts it outside
-/// the nominal's working mode with every leg at least this far from singular, and the closed
-/// form at least [`WITNESS_CONDITIONING`] from degenerate: the computed products
-/// `w_i . (u_i x v_i)` then err by about `2^-52 / 1e-6`, four orders of magnitude below them,
-/// so their signs, and the working modes of the four solutions, are certain.
-pub const WITNESS_SINE: f64 = 1e-9;
+/// the nominal's working mode with every leg at least this far from singular, and the
+/// closed form's conditioning (`OutsideMode::conditioning`) at least
+/// [`WITNESS_CONDITIONING`]: the computed axes, and with them the products
+/// `w_i . (u_i x v_i)`, then err by about `1e-15 / 1e-6`, three orders of magnitude below
+/// the products, so their signs, and the working modes of the four solutions, are certain.
+pub const WITNESS_SINE: f64 = 1e-6;
 pub const WITNESS_CONDITIONING: f64 = 1e-6;
 
 impl Nominal {

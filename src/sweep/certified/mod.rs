@@ -129,7 +129,7 @@ impl Certified {
 
 /// A pixel whose box holds a singularity: no finite maximum (upper bounds infinite); the
 /// values are the largest over the box's corners that could be solved (the nominal's zero
-/// where none could).
+/// where none could), raised to the grid's.
 fn singular_in_box(px: &Sampler, witness: [f64; 3]) -> PixelMax {
     let (mut alpha, mut beta) = ((0.0, [0.0; 3], f64::INFINITY), (0.0, [0.0; 3], f64::INFINITY));
     for s in VERTEX_SIGNS {
@@ -142,14 +142,18 @@ fn singular_in_box(px: &Sampler, witness: [f64; 3]) -> PixelMax {
             beta = (sample.tau().abs(), at, f64::INFINITY);
         }
     }
-    px.result(alpha, beta, Status::SingularInBox { witness })
+    raised_to_grid(px, px.result(alpha, beta, Status::SingularInBox { witness }))
 }
 
-/// A pixel whose gaps stay open: its values raised, where the paper's grid (`GRID_FLOOR`
-/// samples per joint) solves every sample, to the grid's maxima, so that it is never below
-/// the paper's method.
+/// A pixel whose gaps stay open, its values raised to the grid's.
 fn unresolved(px: &Sampler, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f64)) -> PixelMax {
-    let mut pixel = px.result(alpha, beta, Status::Unresolved);
+    raised_to_grid(px, px.result(alpha, beta, Status::Unresolved))
+}
+
+/// A pixel not certified, its values raised where the paper's grid (`GRID_FLOOR` samples per
+/// joint) solves every sample to the grid's maxima: so that no map is below the paper's
+/// method. (Where some sample fails, the grid has no value for the pixel.)
+fn raised_to_grid(px: &Sampler, mut pixel: PixelMax) -> PixelMax {
     if let Ok(grid) = (Grid { samples: GRID_FLOOR }).maximize(px.n) {
         for (own, grid) in [(&mut pixel.alpha, grid.alpha), (&mut pixel.beta, grid.beta)] {
             if grid.value > own.value {
