@@ -284,7 +284,7 @@ fn dense_sampling_next_to_singular_boxes_never_beats_the_upper_bound() {
             }
             let n = nominal_at(slice.tt_at(i).unwrap(), p.eps, p.mode).unwrap();
             let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
-            let mut check = |dq: [f64; 3]| {
+            let check = |dq: [f64; 3]| {
                 let (a, b) = n.error_at(&dq).unwrap_or_else(|_| panic!("pixel {i}: no solution at {dq:?}"));
                 assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {a:e} above its bound {ua:e} at {dq:?}");
                 assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {b:e} above its bound {ub:e} at {dq:?}");
