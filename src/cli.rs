@@ -155,8 +155,8 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 1e-4, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
     /// Upper limit on the work `certified` spends per pixel and measure (regions of the
-    /// joint-error box analysed). More certifies more pixels next to singularities, and takes
-    /// longer; pixels it does not close within --tol are reported uncertified.
+    /// joint-error box analysed); the default is far above what the default sweeps need.
+    /// Pixels it does not close within --tol are reported singular in the box or unresolved.
     #[arg(long, default_value_t = 65536, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one

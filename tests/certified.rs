@@ -163,8 +163,8 @@ fn large_errors_are_bounded_honestly_too() {
 
 #[test]
 fn small_budgets_still_search() {
-    // Below a budget of 16 the stall check must not come before the first region: some
-    // pixels the whole box does not settle are then certified by bisection within 8 regions.
+    // Below the first progress check (16 regions) a budget still buys bisection: some
+    // pixels the whole box does not settle are certified within 8 regions.
     let p = params(41, 0.01);
     let m = Certified { budget: 8, ..Certified::default() };
     let (mut searched, mut certified) = (0, 0);

@@ -24,13 +24,6 @@ use crate::sweep::nominal::LeftAssemblyMode;
 use std::cell::Cell;
 use std::collections::BinaryHeap;
 
-/// A search checks its progress once it has analysed `FIRST_CHECK` regions, then each time
-/// it has doubled them: it goes on while its relative gap (in the measure's units), times
-/// `PROGRESS`, is no larger than at the last check. A search that converges divides its gap
-/// by about four at each doubling (its remainders are of second order in the regions'
-/// widths); one whose gap does not fall at all over a doubling would spend the rest in vain.
-const FIRST_CHECK: usize = 16;
-const PROGRESS: f64 = 1.0;
 /// A search that could enclose neither the whole box nor any of its eight halves (the first
 /// regions it analyses) gives up.
 const BOX_AND_HALVES: usize = 1 + 8;
@@ -81,7 +74,7 @@ pub(super) fn search<M: Measure>(
     while let Some((top_upper, top_index, top_region)) = b.open.pop() {
         // A witness of a singularity in the box ends every search: there is no finite maximum.
         let witnessed = px.witness().is_some();
-        if witnessed || b.done(top_upper, b.best.lower) || b.analysed >= goal.budget || b.stalled(top_upper) {
+        if witnessed || b.done(top_upper, b.best.lower) || b.analysed >= goal.budget || b.gave_up() {
             b.open.restore(top_upper, top_index);
             break;
         }
@@ -105,8 +98,6 @@ struct BranchAndBound<'a, M> {
     best: Bracket,
     analysed: usize,
     enclosed: usize,
-    /// The gap at the last check of progress.
-    checked_gap: f64,
     /// The last attained value, its threshold `radians(attained) (1 + tol)` and that
     /// threshold's image under `own_units`: `radians` (an arcsine for the tilt) is then
     /// evaluated only for bounds within `MARGIN` of the threshold.
@@ -124,7 +115,6 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
             best: Bracket { lower: f64::NEG_INFINITY, at: [0.0; 3], upper: f64::INFINITY, converged: false },
             analysed: 0,
             enclosed: 0,
-            checked_gap: f64::INFINITY,
             limit: Cell::new((f64::NAN, f64::NAN, f64::NAN)),
         }
     }
@@ -156,21 +146,10 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
         self.measure.radians(upper) <= rad
     }
 
-    /// Whether the search cannot be closing: no region enclosed among the box and its halves,
-    /// or a gap (times `PROGRESS`) larger than at the last check.
-    fn stalled(&mut self, top_upper: f64) -> bool {
-        if self.analysed == BOX_AND_HALVES && self.enclosed == 0 {
-            return true;
-        }
-        if self.analysed < FIRST_CHECK || !self.analysed.is_power_of_two() {
-            return false;
-        }
-        // In the measure's own units: the tilt's radians saturate at 90 deg.
-        let attained = self.best.lower.max(self.goal.floor);
-        let gap = (top_upper - attained) / attained;
-        let stalled = !(gap * PROGRESS <= self.checked_gap);
-        self.checked_gap = gap;
-        stalled
+    /// Whether the search cannot be closing: none of the box and its eight halves could be
+    /// enclosed (the box is too large for its distance to a singularity).
+    fn gave_up(&self) -> bool {
+        self.analysed == BOX_AND_HALVES && self.enclosed == 0
     }
 
     /// The bound at or below which a region needs no more than its bound: just inside the
