@@ -1,5 +1,5 @@
 //! `cargo bench`: the sweep's inner loop (direct kinematics + error pair) and the default
-//! sweep (5 slices, P = 181, eps = 0.01 deg), per method. Evaluations per second come
+//! sweep (5 slices, P = 181, eps = 0.01 deg), per method, and certified at eps = 1 deg. Evaluations per second come
 //! from divan's item counter: one item is one DK + error-pair evaluation.
 
 use divan::counter::ItemsCount;
@@ -52,13 +52,24 @@ fn default_sweep_corners(bencher: divan::Bencher) {
 }
 
 /// The default sweep, certified to a relative gap of 1e-4 (the same box as the grid's),
-/// with the default budget of 256 regions per measure and pixel, and with 16. Like the
-/// others, one untimed sweep first (it counts the DK solves): the first sweep of a process
-/// also builds the raster's table of pixel angles, which the timed ones share.
-#[divan::bench(sample_count = 15, sample_size = 1, args = [256, 16])]
+/// with the default budget of 65,536 regions per measure and pixel (a limit no search
+/// reaches), and with 256. Like the others, one untimed sweep first (it counts the DK
+/// solves): the first sweep of a process also builds the raster's table of pixel angles,
+/// which the timed ones share.
+#[divan::bench(sample_count = 15, sample_size = 1, args = [65536, 256])]
 fn default_sweep_certified(bencher: divan::Bencher, budget: usize) {
     let p = params(181);
     let m = rotacc::sweep::Certified { budget, ..rotacc::sweep::Certified::default() };
+    let evaluations = run(&p, &m);
+    bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &m));
+}
+
+/// The default sweep's slices and raster at eps = 1 deg, certified with the defaults: boxes
+/// 100 times wider, most of the work next to the singularities.
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn eps1_sweep_certified(bencher: divan::Bencher) {
+    let p = SweepParams { eps: 1f64.to_radians(), ..params(181) };
+    let m = rotacc::sweep::Certified::default();
     let evaluations = run(&p, &m);
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &m));
 }

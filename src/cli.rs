@@ -4,6 +4,7 @@
 //! and exit status 2 before anything is computed or written.
 
 use crate::agile_eye::WorkingMode;
+use crate::sweep::Certified;
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
@@ -152,12 +153,12 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Certified)]
     pub method: MethodArg,
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
-    #[arg(long, default_value_t = 1e-4, value_parser = parse_tol, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = Certified::DEFAULT_TOL, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
     /// Upper limit on the work `certified` spends per pixel and measure (regions of the
     /// joint-error box analysed); the default is far above what the default sweeps need.
     /// Pixels it does not close within --tol are reported singular in the box or unresolved.
-    #[arg(long, default_value_t = 65536, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
+    #[arg(long, default_value_t = Certified::DEFAULT_BUDGET, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
     /// map set per working mode under `modes/<label>/` (and `+++` in `maps/`).

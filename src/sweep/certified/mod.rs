@@ -56,9 +56,17 @@ pub struct Certified {
     pub budget: usize,
 }
 
+impl Certified {
+    /// The default relative gap, `--tol`.
+    pub const DEFAULT_TOL: f64 = 1e-4;
+    /// The default limit on regions per measure and pixel, `--budget`: far above the 846 that
+    /// the default sweep's hardest search takes at eps = 1 deg (docs/method.md, section 3.7).
+    pub const DEFAULT_BUDGET: u32 = 65536;
+}
+
 impl Default for Certified {
     fn default() -> Self {
-        Certified { tol: 1e-4, budget: 256 }
+        Certified { tol: Self::DEFAULT_TOL, budget: Self::DEFAULT_BUDGET as usize }
     }
 }
 
