@@ -83,7 +83,7 @@ pub(super) fn log_legend(rec: &Recording, raster: &Raster, scales: &ColorScales)
 /// (the statuses only for a certifying method).
 fn log_mask_legend(rec: &Recording, raster: &Raster, certifying: bool) -> Result<(), RecordError> {
     let p = raster.pixels as f32;
-    let (y, h) = (p * 1.16, p * 0.03);
+    let (y, h) = (p * 1.22, p * 0.03);
     let mut classes = vec![(colors::NOMINAL_SINGULAR, "singular")];
     if certifying {
         classes.extend([(colors::SINGULAR_IN_BOX, "singular in the box"), (colors::UNRESOLVED, "unresolved")]);
