@@ -50,8 +50,11 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
         (Some(tol), Some(gap_max)) => format!(
             "\n## Certified maxima\n\nThe maps show the largest error attained at a joint error in the box (a lower bound); \
              the gap tabs show (upper − lower)/lower, where upper is a proven upper bound, on a scale 0 to {gap_max:e}. \
-             Pixels whose gap could not be closed to {tol:e} within the budget (next to singularities) are counted as \
-             uncertified (`stats/uncertified_pixels`) and show a gap above the scale; their argmax class is left blank.\n"
+             Every valid pixel has a status, counted in `stats/*_pixels` and drawn on the mask: certified (gap within \
+             {tol:e}); singular in the box (magenta: some joint error of the box drives the robot through a \
+             singularity, so there is no finite maximum; the map shows the largest corner or grid value); or \
+             unresolved (hatched: the gap stays open next to a singularity; the map shows at least the 11³ grid's value). \
+             The argmax class of a pixel not certified is left blank.\n"
         ),
         _ => String::new(),
     };
@@ -128,7 +131,7 @@ pub fn slice_markdown(s: &SliceStats) -> String {
 }
 
 /// A worst pixel in words, with its status: certified, or only a lower bound with the
-/// proven upper one (an uncertified pixel's location is that of the attained point only).
+/// proven upper one (the location of a pixel not certified is that of the attained point only).
 fn worst_markdown(w: Option<&Worst>) -> String {
     let Some(w) = w else { return "no valid pixel".to_owned() };
     let status = match (w.status, w.upper_deg, w.witness_deg) {

@@ -127,7 +127,7 @@ impl SliceSummary {
     pub fn report_line(&self) -> String {
         let s = &self.stats;
         // Certified sweeps also count the valid pixels by status.
-        let uncertified = s.pixels.status.map_or(String::new(), |c| {
+        let statuses = s.pixels.status.map_or(String::new(), |c| {
             format!(
                 "  certified {:>5} singular in box {:>5} unresolved {:>5}",
                 c.certified, c.singular_in_box, c.unresolved
@@ -135,7 +135,7 @@ impl SliceSummary {
         });
         let certified = s.worst_certified.as_ref();
         format!(
-            "σ = {:>4}°  α_max: {} mean {:.4}°  β_max: {} mean {:.4}°  singular {:>5}{uncertified}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
+            "σ = {:>4}°  α_max: {} mean {:.4}°  β_max: {} mean {:.4}°  singular {:>5}{statuses}  argmax inside α {:.1}% β {:.1}%  {:.2} s\n",
             s.sigma_deg,
             headline(&s.alpha_max_deg, &s.worst_alpha, certified.map(|c| &c.alpha)),
             s.alpha_max_deg.mean,
