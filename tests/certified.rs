@@ -6,7 +6,7 @@ mod common;
 use rand::Rng;
 use rotacc::agile_eye::WorkingMode;
 use rotacc::sweep::{
-    Certified, Grid, Maximizer, Pixel, PixelMax, Raster, Slice, Status, SweepParams, nominal_at, sweep_slice,
+    Certified, Grid, Maximizer, Nominal, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice,
 };
 
 fn params(pixels: usize, eps_deg: f64) -> SweepParams {
@@ -57,6 +57,28 @@ fn certified_is_never_below_the_grid() {
     assert!(certified_pixels > 1000, "only {certified_pixels} certified pixels");
 }
 
+/// Samples the box of certified pixel `i` (nominal `n`, maxima `m`) at `random` random joint
+/// errors and on a `9^3` grid: every sample solves, and none beats the upper bounds.
+fn sample_densely(n: &Nominal, m: &PixelMax, i: usize, random: usize, rng: &mut rand::rngs::StdRng) {
+    let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
+    let check = |dq: [f64; 3]| {
+        let (a, b) = n.error_at(&dq).unwrap_or_else(|_| panic!("pixel {i}: no solution at {dq:?}"));
+        assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {a:e} above its bound {ua:e} at {dq:?}");
+        assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {b:e} above its bound {ub:e} at {dq:?}");
+    };
+    for _ in 0..random {
+        check([0, 1, 2].map(|_| rng.random_range(-n.eps..=n.eps)));
+    }
+    let k = 9;
+    for a in 0..k {
+        for b in 0..k {
+            for c in 0..k {
+                check([a, b, c].map(|x| Grid::offset(n.eps, x, k)));
+            }
+        }
+    }
+}
+
 #[test]
 fn dense_sampling_never_beats_the_upper_bound() {
     let mut rng = common::rng(40);
@@ -82,23 +104,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
             near += next_to_hard as usize;
             let tt = cert.tt_at(i).unwrap();
             let n = nominal_at(tt, p.eps, p.mode).unwrap();
-            let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
-            let check = |dq: [f64; 3]| {
-                let (a, b) = n.error_at(&dq).unwrap();
-                assert!(a <= ua * (1.0 + 1e-12), "alpha {a:e} above its bound {ua:e} at {dq:?}");
-                assert!(b <= ub * (1.0 + 1e-12), "beta {b:e} above its bound {ub:e} at {dq:?}");
-            };
-            for _ in 0..2000 {
-                check([0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps)));
-            }
-            let k = 9;
-            for a in 0..k {
-                for b in 0..k {
-                    for c in 0..k {
-                        check([a, b, c].map(|x| Grid::offset(p.eps, x, k)));
-                    }
-                }
-            }
+            sample_densely(&n, &m, i, 2000, &mut rng);
             checked += 1;
         }
     }
@@ -215,10 +221,7 @@ fn sweeps_with_singular_boxes() -> Vec<(SweepParams, Slice)> {
 }
 
 fn witness(m: &PixelMax) -> Option<[f64; 3]> {
-    match m.status {
-        Some(Status::SingularInBox { witness }) => Some(witness),
-        _ => None,
-    }
+    m.status.and_then(|s| s.witness())
 }
 
 #[test]
@@ -283,23 +286,7 @@ fn dense_sampling_next_to_singular_boxes_never_beats_the_upper_bound() {
                 continue;
             }
             let n = nominal_at(slice.tt_at(i).unwrap(), p.eps, p.mode).unwrap();
-            let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
-            let check = |dq: [f64; 3]| {
-                let (a, b) = n.error_at(&dq).unwrap_or_else(|_| panic!("pixel {i}: no solution at {dq:?}"));
-                assert!(a <= ua * (1.0 + 1e-12), "pixel {i}: alpha {a:e} above its bound {ua:e} at {dq:?}");
-                assert!(b <= ub * (1.0 + 1e-12), "pixel {i}: beta {b:e} above its bound {ub:e} at {dq:?}");
-            };
-            for _ in 0..3000 {
-                check([0, 1, 2].map(|_| rng.random_range(-p.eps..=p.eps)));
-            }
-            let k = 9;
-            for a in 0..k {
-                for b in 0..k {
-                    for c in 0..k {
-                        check([a, b, c].map(|x| Grid::offset(p.eps, x, k)));
-                    }
-                }
-            }
+            sample_densely(&n, &m, i, 3000, &mut rng);
             checked += 1;
         }
     }

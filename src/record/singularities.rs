@@ -36,14 +36,7 @@ fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), Record
     let crosses = geometry::slice_crosses(raster, slice.sigma());
     let size = raster.pixels as f32 / 45.0;
     let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
-    rec.log(
-        "singularities/slice/points",
-        at,
-        &rerun::LineStrips2D::new(strips)
-            .with_colors([colors::SINGULAR])
-            .with_radii([rerun::Radius::new_ui_points(1.5)])
-            .with_draw_order(60.0),
-    )?;
+    rec.log("singularities/slice/points", at, &singular_lines(strips, 60.0))?;
     let positions: Vec<[f32; 2]> =
         crosses.iter().map(|(_, p)| geometry::toward_centre(raster, *p, 3.0 * size)).collect();
     let names: Vec<String> = crosses.iter().map(|(c, _)| c.name()).collect();
@@ -54,14 +47,15 @@ fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), Record
 fn log_slice_curves(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
     let curves = geometry::slice_curves(&slice.raster, slice.sigma(), 6);
     let dashes: Vec<geometry::Strip2> = curves.into_iter().flat_map(|(_, d)| d).collect();
-    rec.log(
-        "singularities/slice/curves",
-        at,
-        &rerun::LineStrips2D::new(dashes)
-            .with_colors([colors::SINGULAR])
-            .with_radii([rerun::Radius::new_ui_points(1.5)])
-            .with_draw_order(59.0),
-    )
+    rec.log("singularities/slice/curves", at, &singular_lines(dashes, 59.0))
+}
+
+/// Singular points' crosses or curves' dashes over the maps, in the singularities' colour.
+fn singular_lines(strips: Vec<geometry::Strip2>, draw_order: f32) -> rerun::LineStrips2D {
+    rerun::LineStrips2D::new(strips)
+        .with_colors([colors::SINGULAR])
+        .with_radii([rerun::Radius::new_ui_points(1.5)])
+        .with_draw_order(draw_order)
 }
 
 /// `singularities/tt_space/slice`: the slice's rim in T&T space.

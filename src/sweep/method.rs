@@ -63,6 +63,14 @@ pub enum Status {
 }
 
 impl Status {
+    /// The witness of a singular-in-box pixel.
+    pub fn witness(&self) -> Option<[f64; 3]> {
+        match self {
+            Status::SingularInBox { witness } => Some(*witness),
+            _ => None,
+        }
+    }
+
     /// `"certified"`, `"singular_in_box"` or `"unresolved"`.
     pub fn name(&self) -> &'static str {
         match self {

@@ -62,10 +62,7 @@ impl Worst {
             Pixel::Valid(m) => m.status,
             _ => None,
         };
-        let witness_deg = match status {
-            Some(Status::SingularInBox { witness }) => Some(witness.map(f64::to_degrees)),
-            _ => None,
-        };
+        let witness_deg = status.and_then(|s| s.witness()).map(|w| w.map(f64::to_degrees));
         Worst {
             // The slice's own key: the radians' round trip would give 29.999999999999996.
             tt_deg: [phi, theta, slice.sigma_deg as f64],

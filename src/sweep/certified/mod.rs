@@ -34,14 +34,12 @@ mod twist;
 mod whole_box;
 
 use super::grid::Grid;
-use super::joint_box::VERTEX_SIGNS;
 use super::method::{Maximizer, PixelMax, Status};
 use super::nominal::{LeftAssemblyMode, Nominal};
 use cache::EnclosureCache;
 use enclosure::Enclosure;
 use measure::Measure;
 use pixel::Sampler;
-use region::Region;
 use search::{Bracket, Goal, ascend, search};
 use tilt::Tilt;
 use twist::Twist;
@@ -101,9 +99,8 @@ impl Certified {
     /// as does a sample of the searches that does. Where a measure's search gives up, the rest
     /// is spent on one region per measure: their corners' values.
     fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> PixelMax {
-        for s in VERTEX_SIGNS {
-            let _ = px.sample(Region::whole(px.eps()).vertex(s));
-        }
+        // Solved for the witness they may be; the searches and the statuses reuse them.
+        px.solved_corners().for_each(drop);
         if let Some(witness) = px.witness() {
             return singular_in_box(px, witness);
         }
@@ -140,14 +137,12 @@ impl Certified {
 /// where none could), raised to the grid's.
 fn singular_in_box(px: &Sampler, witness: [f64; 3]) -> PixelMax {
     let (mut alpha, mut beta) = ((0.0, [0.0; 3], f64::INFINITY), (0.0, [0.0; 3], f64::INFINITY));
-    for s in VERTEX_SIGNS {
-        let at = Region::whole(px.eps()).vertex(s);
-        let Ok(sample) = px.sample(at) else { continue };
+    for sample in px.solved_corners() {
         if sample.alpha() > alpha.0 {
-            alpha = (sample.alpha(), at, f64::INFINITY);
+            alpha = (sample.alpha(), sample.offsets, f64::INFINITY);
         }
         if sample.tau().abs() > beta.0 {
-            beta = (sample.tau().abs(), at, f64::INFINITY);
+            beta = (sample.tau().abs(), sample.offsets, f64::INFINITY);
         }
     }
     raised_to_grid(px, px.result(alpha, beta, Status::SingularInBox { witness }))

@@ -4,7 +4,7 @@
 //! The sampler counts the solves and keeps the box's corners, which the stages often ask
 //! for more than once.
 
-use crate::sweep::joint_box::{BoxLocation, vertex_index};
+use crate::sweep::joint_box::{BoxLocation, VERTEX_SIGNS, vertex, vertex_index};
 use crate::sweep::method::{Extremum, PixelMax, Status};
 use crate::sweep::nominal::{LeftAssemblyMode, Nominal, PoseMeasures, angle_of_tan2_half};
 use nalgebra::Vector3;
@@ -113,6 +113,12 @@ impl<'n> Sampler<'n> {
             self.corners.borrow_mut()[k] = Some(c);
         }
         Ok(c)
+    }
+
+    /// The samples at the box's corners that solve, in [`VERTEX_SIGNS`] order (a corner that
+    /// does not is no value, and perhaps a witness).
+    pub fn solved_corners(&self) -> impl Iterator<Item = Sample> + '_ {
+        VERTEX_SIGNS.iter().filter_map(|s| self.sample(vertex(self.n.eps, s)).ok())
     }
 
     /// The configuration at `offsets`; at the nominal pose itself its DK is known.

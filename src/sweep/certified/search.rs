@@ -19,7 +19,6 @@ use super::pixel::Sampler;
 use super::recycle;
 use super::refine::refine;
 use super::region::Region;
-use crate::sweep::joint_box::VERTEX_SIGNS;
 use crate::sweep::nominal::LeftAssemblyMode;
 use std::cell::Cell;
 use std::collections::BinaryHeap;
@@ -230,15 +229,11 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
         if self.done(top_upper, best.lower) {
             return Bracket { upper: top_upper.max(best.lower), converged: true, ..best };
         }
-        let full = Region::whole(self.px.eps());
-        for s in VERTEX_SIGNS {
-            let at = full.vertex(s);
-            // A corner that cannot be solved is no value (and perhaps a witness).
-            let Ok(sample) = self.px.sample(at) else { continue };
+        for sample in self.px.solved_corners() {
             let v = self.measure.value(&sample);
             if v > self.best.lower {
                 self.best.lower = v;
-                self.best.at = at;
+                self.best.at = sample.offsets;
             }
         }
         Bracket { upper: top_upper.max(self.best.lower), converged: false, ..self.best }
