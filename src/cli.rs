@@ -156,8 +156,9 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = Certified::DEFAULT_TOL, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
     /// Upper limit on the work `certified` spends per pixel and measure (regions of the
-    /// joint-error box analysed); the default is far above what the default sweeps need.
-    /// Pixels it does not close within --tol are reported singular in the box or unresolved.
+    /// joint-error box analysed); the default is far above what the default sweeps need up to
+    /// eps = 0.1 deg. Pixels it does not close within --tol are reported singular in the box or
+    /// unresolved.
     #[arg(long, default_value_t = Certified::DEFAULT_BUDGET, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
     /// Working mode of the whole map: three signs, leg 1 first (home is +++), or `all`: one
@@ -242,7 +243,7 @@ pub const MAX_TORSION_DEG: i64 = 1_000_000;
 /// grid): the certified upper bound first falls below a sampled value at eps = 1e-5 deg (by
 /// 5e-11), at 40 to 50 pixels per slice at 1e-6 deg (by 1.5e-8); the amplification
 /// alpha_max / eps is 12 to 15 % off at 1e-13 deg. The limit keeps a factor 100 from the
-/// first failure (docs/method.md, section 3.9).
+/// first failure (docs/method.md, section 3.10).
 pub const EPS_MIN_DEG: f64 = 1e-3;
 
 /// The largest joint error accepted, degrees: the largest at which the certified bounds are

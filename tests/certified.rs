@@ -96,7 +96,10 @@ fn dense_sampling_never_beats_the_upper_bound() {
         };
         let width = p.raster.pixels;
         for (k, (i, m)) in valid(&cert).into_iter().enumerate() {
-            let next_to_hard = [i.wrapping_sub(1), i + 1, i.wrapping_sub(width), i + width].into_iter().any(hard);
+            // Within two pixels of a hard one, along either axis or diagonally.
+            let next_to_hard = (-2..=2i64)
+                .flat_map(|dy| (-2..=2i64).map(move |dx| i as i64 + dy * width as i64 + dx))
+                .any(|j| j >= 0 && j as usize != i && hard(j as usize));
             if !m.is_certified() || !(k % 23 == 0 || m.evaluations > 8 || next_to_hard) {
                 continue;
             }
@@ -115,19 +118,19 @@ fn dense_sampling_never_beats_the_upper_bound() {
 }
 
 #[test]
-fn near_singularities_pixels_are_flagged_not_certified() {
-    // At sigma = 120 deg the slice contains the C- curves: some pixels cannot be certified.
+fn near_singularities_every_pixel_is_certified_or_singular_in_its_box() {
+    // At sigma = 120 deg the slice contains the C- curves: next to them the joint-space
+    // searches cannot close, and the closed-form stage settles the pixels; those whose box
+    // holds a singularity are said so, with their witnesses.
     let p = params(61, 0.01);
     let cert = sweep_slice(&p, 120, &Certified::default(), &|_| {});
     let stats = cert.stats();
     let counts = stats.pixels.status.unwrap();
-    let open = counts.singular_in_box + counts.unresolved;
-    assert!(counts.unresolved > 0 && open < stats.pixels.valid / 2, "{counts:?} of {}", stats.pixels.valid);
-    assert_eq!(counts.certified + open, stats.pixels.valid);
+    assert!(counts.unresolved == 0 && counts.singular_in_box > 0, "{counts:?} of {}", stats.pixels.valid);
+    assert_eq!(counts.certified + counts.singular_in_box, stats.pixels.valid);
     for (_, m) in valid(&cert) {
-        if m.status == Some(rotacc::sweep::Status::Unresolved) {
-            // An unresolved pixel still reports a value attained in the box and a larger bound.
-            assert!(m.alpha.upper.unwrap() >= m.alpha.value && m.beta.upper.unwrap() >= m.beta.value);
+        if let Some(rotacc::sweep::Status::SingularInBox { witness }) = m.status {
+            assert!(witness.iter().all(|d| d.abs() <= p.eps) && m.alpha.upper == Some(f64::INFINITY));
         }
     }
 }
@@ -295,12 +298,12 @@ fn dense_sampling_next_to_singular_boxes_never_beats_the_upper_bound() {
 
 #[test]
 fn no_pixel_is_below_the_papers_grid_even_at_ten_degrees() {
-    // At the largest joint errors accepted, most pixels are not certified: their values are
+    // At the largest joint errors accepted, some pixels are not certified: their values are
     // never below the grid's (N = 11), and a certified pixel's bound is never below it.
     let p = params(41, 10.0);
     let cert = sweep_slice(&p, 0, &Certified::default(), &|_| {});
     let grid = sweep_slice(&p, 0, &Grid { samples: 11 }, &|_| {});
-    let mut open = 0;
+    let (mut open, mut certified) = (0, 0);
     for (i, c) in valid(&cert) {
         let Pixel::Valid(g) = grid.pixels[i] else { continue };
         for (ce, ge) in [(c.alpha, g.alpha), (c.beta, g.beta)] {
@@ -311,6 +314,7 @@ fn no_pixel_is_below_the_papers_grid_even_at_ten_degrees() {
             }
         }
         open += !c.is_certified() as usize;
+        certified += c.is_certified() as usize;
     }
-    assert!(open > 500, "only {open} pixels not certified");
+    assert!(open >= 20 && certified >= 500, "{open} pixels not certified, {certified} certified");
 }

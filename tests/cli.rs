@@ -201,19 +201,19 @@ fn torsions_are_written_as_the_whole_numbers_they_are() {
 #[test]
 fn headline_figures_carry_their_status() {
     let tol = 1e-4;
-    // At sigma = 0 the worst pixel of the 21 x 21 map is next to a singularity and unresolved;
-    // at 30 every pixel is certified.
+    // At eps = 3 deg the worst pixel of the 21 x 21 map of sigma = 0 is next to a singularity
+    // and unresolved; at the default eps every pixel of sigma = 30 is certified.
     let dir = tempfile::tempdir().unwrap();
-    let sum = dir.path().join("s.json");
-    let out = rotacc()
-        .args(["--no-file", "--sigma", "0,30", "--pixels", "21", "--summary", sum.to_str().unwrap()])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = summary(&sum);
-    let (open, closed) = (&v["slices"][0], &v["slices"][1]);
+    let run = |args: &[&str], name: &str| {
+        let sum = dir.path().join(name);
+        let mut all = vec!["--no-file", "--pixels", "21", "--summary", sum.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let out = rotacc().args(&all).assert().success().get_output().stdout.clone();
+        (summary(&sum), String::from_utf8(out).unwrap())
+    };
+    let ((open, open_report), (closed, closed_report)) =
+        (run(&["--eps", "3", "--sigma", "0"], "open.json"), run(&["--sigma", "30"], "closed.json"));
+    let (open, closed) = (&open["slices"][0], &closed["slices"][0]);
     for key in ["alpha", "beta"] {
         let (worst, best_proven) = (&open[format!("worst_{key}")], &open["worst_certified"][key]);
         assert_eq!(worst["status"], "unresolved", "{key}");
@@ -227,13 +227,13 @@ fn headline_figures_carry_their_status() {
         assert_eq!(worst["status"], "certified", "{key}");
         assert_eq!(closed["worst_certified"][key], *worst, "{key}: the worst pixel is the worst certified one");
     }
-    let report = String::from_utf8(out).unwrap();
-    let lines: Vec<&str> = report.lines().collect();
-    let (first, second) = (lines.iter().position(|l| l.starts_with("σ =    0°")).unwrap(), lines.len() - 1);
-    assert!(first > 0 && report.contains("max certified: proven to within --tol"), "no legend: {report}");
+    let line = |report: &str, prefix: &str| report.lines().find(|l| l.starts_with(prefix)).unwrap().to_owned();
+    assert!(open_report.contains("max certified: proven to within --tol"), "no legend: {open_report}");
     let proven = open["worst_certified"]["alpha"]["value_deg"].as_f64().unwrap();
-    assert!(lines[first].contains(&format!("unresolved (certified max {proven:.4}°)")), "{}", lines[first]);
-    assert!(lines[second].contains("α_max: max 0.2371° certified"), "{}", lines[second]);
+    let first = line(&open_report, "σ =    0°");
+    assert!(first.contains(&format!("unresolved (certified max {proven:.4}°)")), "{first}");
+    let second = line(&closed_report, "σ =   30°");
+    assert!(second.contains("α_max: max 0.2371° certified"), "{second}");
 }
 
 #[test]

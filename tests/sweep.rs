@@ -140,11 +140,12 @@ fn raster_maps_pixels_to_the_disc_and_back() {
 #[test]
 fn results_are_bitwise_identical_for_one_and_two_threads_and_across_runs() {
     // The certified method keeps per-thread and per-pixel caches: they must not show. At
-    // eps = 1 deg and sigma = 120 its pixels take all three statuses.
-    let cases: [(f64, &dyn Maximizer); 3] = [
+    // eps = 10 deg and sigma = 120 its pixels take all three statuses.
+    let cases: [(f64, &dyn Maximizer); 4] = [
         (0.01, &Grid { samples: 5 }),
         (0.01, &rotacc::sweep::Certified::default()),
         (1.0, &rotacc::sweep::Certified::default()),
+        (10.0, &rotacc::sweep::Certified::default()),
     ];
     for (eps_deg, m) in cases {
         let p = params(41, eps_deg, WorkingMode::HOME);
@@ -160,7 +161,7 @@ fn results_are_bitwise_identical_for_one_and_two_threads_and_across_runs() {
         assert_eq!(bits(&b), bits(&c), "{}", m.name());
         assert_eq!(a.pixels, b.pixels, "{}", m.name());
         assert_eq!(a.stats(), b.stats(), "{}", m.name());
-        if eps_deg == 1.0 {
+        if eps_deg == 10.0 {
             let counts = a.stats().pixels.status.unwrap();
             assert!(counts.certified > 0 && counts.singular_in_box > 0 && counts.unresolved > 0, "{counts:?}");
         }

@@ -11,13 +11,18 @@
 //! 3. `search.rs`: best-first branch and bound of each measure (the tilt, then the twist up
 //!    and down) on regions of the box (`region.rs`), bounded by their parents' linear
 //!    models (`model.rs`) and by their own enclosures, shared through `cache.rs`.
+//! 4. `closed_form.rs`: where those searches stop short, next to the singular curves, a
+//!    branch and bound on first-order Taylor models of the closed-form DK (`affine.rs`),
+//!    which need no continuation and hold however near a leg is to its singularity.
 //!
 //! Every stage samples the DK through `pixel.rs` (the sweep's own solve, so that every
 //! method sees the same bits and calls the same pixels singular) and proves its inequalities
 //! with the margin of `margin.rs`. Dependencies run one way: this module uses the stages,
 //! the stages use the analyses, and those the enclosures, regions and samples.
 
+mod affine;
 mod cache;
+mod closed_form;
 mod enclosure;
 mod margin;
 mod measure;
@@ -36,7 +41,9 @@ mod whole_box;
 use super::grid::Grid;
 use super::method::{Maximizer, PixelMax, Status};
 use super::nominal::{LeftAssemblyMode, Nominal};
+use crate::sweep::joint_box::vertex_index;
 use cache::EnclosureCache;
+use closed_form::Attained;
 use enclosure::Enclosure;
 use measure::Measure;
 use pixel::Sampler;
@@ -57,8 +64,9 @@ pub struct Certified {
 impl Certified {
     /// The default relative gap, `--tol`.
     pub const DEFAULT_TOL: f64 = 1e-4;
-    /// The default limit on regions per measure and pixel, `--budget`: far above the 846 that
-    /// the default sweep's hardest search takes at eps = 1 deg (docs/method.md, section 3.7).
+    /// The default limit on regions per measure and pixel, `--budget`: far above the 710 and
+    /// 14,785 that the closed-form stage's hardest goal takes in the default sweeps at
+    /// eps = 0.01 and 0.1 deg (docs/method.md, section 3.8).
     pub const DEFAULT_BUDGET: u32 = 65536;
 }
 
@@ -96,8 +104,9 @@ pub fn settled_on_whole_box(n: &Nominal) -> bool {
 impl Certified {
     /// The branch and bound of each measure, from the whole box's enclosure `root`. The box's
     /// corners are solved first: one that proves a singularity in the box settles the status,
-    /// as does a sample of the searches that does. Where a measure's search gives up, the rest
-    /// is spent on one region per measure: their corners' values.
+    /// as does a sample of the searches that does. Where the joint-space searches do not
+    /// close within [`JOINT_BUDGET`] regions (or the whole box cannot be enclosed, where they
+    /// do not start), the closed-form stage settles the pixel from what they attained.
     fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> PixelMax {
         // Solved for the witness they may be; the searches and the statuses reuse them.
         px.solved_corners().for_each(drop);
@@ -106,8 +115,10 @@ impl Certified {
         }
         let mut cache = EnclosureCache::default();
         let goal = |budget: usize, floor: f64| Goal { budget, tol: self.tol, floor };
-        let budget_after = |b: &Bracket| if b.converged { self.budget } else { 1 };
-        let a = polish(px, root, search(px, &mut cache, root, &Tilt, goal(self.budget, f64::NEG_INFINITY)), &Tilt);
+        // Where the whole box cannot be enclosed, the closed-form stage takes the pixel whole.
+        let joint_budget = if root.is_some() { self.budget.min(JOINT_BUDGET) } else { 0 };
+        let budget_after = |b: &Bracket| if b.converged { joint_budget } else { 1 };
+        let a = polish(px, root, search(px, &mut cache, root, &Tilt, goal(joint_budget, f64::NEG_INFINITY)), &Tilt);
         let budget = budget_after(&a);
         let plus =
             polish(px, root, search(px, &mut cache, root, &Twist::UP, goal(budget, f64::NEG_INFINITY)), &Twist::UP);
@@ -127,6 +138,13 @@ impl Certified {
         let (alpha, beta) = ((alpha_lower, alpha_at, alpha_upper), (beta.lower.max(0.0), beta.at, beta_upper));
         if a.converged && beta_converged {
             return px.result(alpha, beta, Status::Certified);
+        }
+        let attained = |(value, at, _): (f64, [f64; 3], f64)| Attained { value, at };
+        if let Some(s) = closed_form::settle(px, attained(alpha), attained(beta), self.tol, self.budget) {
+            return px.result(uphill(px, root, s.alpha, true), uphill(px, root, s.beta, false), Status::Certified);
+        }
+        if let Some(witness) = px.witness() {
+            return singular_in_box(px, witness);
         }
         unresolved(px, alpha, beta)
     }
@@ -170,6 +188,38 @@ fn raised_to_grid(px: &Sampler, mut pixel: PixelMax) -> PixelMax {
 
 /// Samples per joint of the grid an unresolved pixel is never below: the paper's.
 const GRID_FLOOR: usize = 11;
+
+/// Regions per measure the joint-space searches may spend before the closed-form stage takes
+/// over (at most `--budget`): enough for nearly every pixel whose whole box can be enclosed,
+/// where those searches prove their maxima at vertices exactly and cheaply; the closed form
+/// settles the rest, next to the singular curves, in fewer regions than they would.
+const JOINT_BUDGET: usize = 256;
+
+/// A measure settled by the closed-form stage, `(value, offsets, upper)` in radians, its
+/// value raised uphill by [`polish`] where it was attained off the box's corners (where it is
+/// a corner's, no sample of the box beats it by more than the tolerance): alpha in its own
+/// units, `sin alpha`; beta as the twist the way its sign points.
+fn uphill(px: &Sampler, root: Option<&Enclosure>, m: (f64, [f64; 3], f64), is_tilt: bool) -> (f64, [f64; 3], f64) {
+    let (value, at, upper) = m;
+    let Ok(s) = px.sample(at) else { return m };
+    if vertex_index(px.eps(), &at).is_some() || !(upper > value) {
+        return m;
+    }
+    let (value, at) = if is_tilt {
+        let b = polish(
+            px,
+            root,
+            Bracket { lower: Tilt.value(&s), at, upper: Tilt.own_units(upper), converged: true },
+            &Tilt,
+        );
+        (px.sample(b.at).map_or(value, |s| s.alpha()), b.at)
+    } else {
+        let way = if s.tau() >= 0.0 { Twist::UP } else { Twist::DOWN };
+        let b = polish(px, root, Bracket { lower: way.value(&s), at, upper, converged: true }, &way);
+        (b.lower, b.at)
+    };
+    (value, at, upper.max(value))
+}
 
 /// Where a search closed its gap but did not prove its maximum at a point, its attained
 /// value is raised uphill, so that it is never below any sample of the box near it (the

@@ -1,0 +1,196 @@
+//! First-order Taylor models on a region of the joint-error box: what the closed-form stage
+//! (`closed_form.rs`) propagates through the Agile Eye's DK.
+//!
+//! An [`Affine`] `f` on the region of center `c` and half-widths `r` states that for every
+//! offset `c + delta` with `|delta_j| <= r_j`,
+//! `f(c + delta) = value + grad . delta + e` with `|e| <= rem`. Sums and constant multiples
+//! are exact in the model; a product `(f0 + a)(g0 + b)` keeps `f0 g0 + (f0 grad_g + g0 grad_f)
+//! . delta` and adds `|f0| rem_g + |g0| rem_f + dev_f dev_g` to the remainder, where
+//! `dev = sum_j |grad_j| r_j + rem` bounds `|f - value|`; a smooth function `phi` of `f` keeps
+//! `phi(f0) + phi'(f0) grad . delta` and adds `|phi'(f0)| rem + sup |phi''| dev^2 / 2`, the
+//! sup over the range `value +- dev` (Taylor's theorem with the Lagrange remainder).
+//!
+//! **Rounding.** The values and gradients are computed in floating point; every operation
+//! adds `ROUNDING (|value| + dev)` to its remainder, far above the few units of `2^-53` that
+//! its handful of roundings can cost, so the model holds for the exact functions.
+
+/// Relative allowance for the roundings of one operation.
+const ROUNDING: f64 = 16.0 * f64::EPSILON;
+
+/// The region a model lives on: its half-widths.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Span {
+    pub r: [f64; 3],
+}
+
+/// `f(c + delta) = value + grad . delta + e`, `|e| <= rem`, on the region; `dev` bounds
+/// `|f - value|` there, `sum_j |grad_j| r_j + rem`, computed once.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Affine {
+    pub value: f64,
+    pub grad: [f64; 3],
+    pub rem: f64,
+    pub dev: f64,
+}
+
+impl Span {
+    /// `sup |f - value|`.
+    #[inline(always)]
+    pub fn dev(&self, f: &Affine) -> f64 {
+        f.dev
+    }
+
+    /// The smallest and largest values of `f` on the region.
+    #[inline(always)]
+    pub fn range(&self, f: &Affine) -> (f64, f64) {
+        (f.value - f.dev, f.value + f.dev)
+    }
+
+    #[inline(always)]
+    fn rounded(&self, value: f64, grad: [f64; 3], rem: f64) -> Affine {
+        let spread = grad[0].abs() * self.r[0] + grad[1].abs() * self.r[1] + grad[2].abs() * self.r[2];
+        let rem = rem + ROUNDING * (value.abs() + spread + rem);
+        Affine { value, grad, rem, dev: spread + rem }
+    }
+
+    /// The exact linear function `value + grad . delta`.
+    pub fn linear(&self, value: f64, grad: [f64; 3]) -> Affine {
+        let spread = grad[0].abs() * self.r[0] + grad[1].abs() * self.r[1] + grad[2].abs() * self.r[2];
+        Affine { value, grad, rem: 0.0, dev: spread }
+    }
+
+    /// `sin` and `cos` of the offset `c_j + delta_j`: `|sin''|, |cos''| <= 1`.
+    pub fn sin_cos(&self, c: f64, j: usize) -> (Affine, Affine) {
+        let (s, co) = c.sin_cos();
+        let (mut gs, mut gc) = ([0.0; 3], [0.0; 3]);
+        (gs[j], gc[j]) = (co, -s);
+        let rem = 0.5 * self.r[j] * self.r[j];
+        (self.rounded(s, gs, rem), self.rounded(co, gc, rem))
+    }
+
+    pub fn add(&self, a: &Affine, b: &Affine) -> Affine {
+        self.rounded(a.value + b.value, std::array::from_fn(|j| a.grad[j] + b.grad[j]), a.rem + b.rem)
+    }
+
+    pub fn sub(&self, a: &Affine, b: &Affine) -> Affine {
+        self.rounded(a.value - b.value, std::array::from_fn(|j| a.grad[j] - b.grad[j]), a.rem + b.rem)
+    }
+
+    /// `k a` for a constant `k`.
+    pub fn scale(&self, a: &Affine, k: f64) -> Affine {
+        self.rounded(k * a.value, a.grad.map(|g| k * g), k.abs() * a.rem)
+    }
+
+    pub fn mul(&self, a: &Affine, b: &Affine) -> Affine {
+        let grad = std::array::from_fn(|j| a.value * b.grad[j] + b.value * a.grad[j]);
+        let rem = a.value.abs() * b.rem + b.value.abs() * a.rem + self.dev(a) * self.dev(b);
+        self.rounded(a.value * b.value, grad, rem)
+    }
+
+    /// `phi(a)` from `phi(value)`, `phi'(value)` and a bound of `|phi''|` on the range.
+    fn unary(&self, a: &Affine, phi: f64, slope: f64, curvature: f64) -> Affine {
+        let dev = self.dev(a);
+        self.rounded(phi, a.grad.map(|g| slope * g), slope.abs() * a.rem + 0.5 * curvature * dev * dev)
+    }
+
+    /// `1 / a`, `|phi''| = 2 / |x|^3`; `None` where the range may hold zero.
+    pub fn recip(&self, a: &Affine) -> Option<Affine> {
+        let (lo, hi) = self.range(a);
+        let nearest = if lo > 0.0 {
+            lo
+        } else if hi < 0.0 {
+            -hi
+        } else {
+            return None;
+        };
+        let inv = 1.0 / a.value;
+        Some(self.unary(a, inv, -inv * inv, 2.0 / (nearest * nearest * nearest)))
+    }
+
+    /// `1 / sqrt a`, `|phi''| = 3 / (4 x^(5/2))`; `None` unless the range is positive.
+    pub fn rsqrt(&self, a: &Affine) -> Option<Affine> {
+        let (lo, _) = self.range(a);
+        if !(lo > 0.0) {
+            return None;
+        }
+        let s = 1.0 / a.value.sqrt();
+        Some(self.unary(a, s, -0.5 * s * s * s, 0.75 / (lo * lo * lo.sqrt())))
+    }
+
+    /// A constant.
+    pub fn constant(&self, x: f64) -> Affine {
+        self.linear(x, [0.0; 3])
+    }
+}
+
+/// A vector of models.
+pub(super) type AffineVec = [Affine; 3];
+
+impl Span {
+    pub fn dot(&self, a: &AffineVec, b: &AffineVec) -> Affine {
+        let s = self.add(&self.mul(&a[0], &b[0]), &self.mul(&a[1], &b[1]));
+        self.add(&s, &self.mul(&a[2], &b[2]))
+    }
+
+    /// `k . a` for a constant vector `k`.
+    pub fn dot_const(&self, k: &nalgebra::Vector3<f64>, a: &AffineVec) -> Affine {
+        let grad = std::array::from_fn(|j| k.x * a[0].grad[j] + k.y * a[1].grad[j] + k.z * a[2].grad[j]);
+        let rem = k.x.abs() * a[0].rem + k.y.abs() * a[1].rem + k.z.abs() * a[2].rem;
+        self.rounded(k.x * a[0].value + k.y * a[1].value + k.z * a[2].value, grad, rem)
+    }
+
+    pub fn cross(&self, a: &AffineVec, b: &AffineVec) -> AffineVec {
+        let term = |i: usize, j: usize| self.sub(&self.mul(&a[i], &b[j]), &self.mul(&a[j], &b[i]));
+        [term(1, 2), term(2, 0), term(0, 1)]
+    }
+
+    /// `s a` for a model `s`.
+    pub fn times(&self, a: &AffineVec, s: &Affine) -> AffineVec {
+        a.map(|x| self.mul(&x, s))
+    }
+
+    /// `a / |a|`; `None` where `a` may vanish on the region.
+    pub fn normalized(&self, a: &AffineVec) -> Option<AffineVec> {
+        Some(self.times(a, &self.rsqrt(&self.dot(a, a))?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn models_hold_at_sampled_points_and_are_second_order() {
+        // f = sqrt-normalised (sin x, cos y x, 1 + x y) . (1, 2, 3) / (1 + x^2): at points of the
+        // region, the value lies within the remainder of the linear part, and halving the
+        // region divides the remainder by about four.
+        let eval = |x: f64, y: f64| {
+            let v = [x.sin(), y.cos() * x, 1.0 + x * y];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            (v[0] + 2.0 * v[1] + 3.0 * v[2]) / n / (1.0 + x * x)
+        };
+        let (c, mut rems) = ([0.3, -0.2], vec![]);
+        for h in [0.1, 0.05, 0.025] {
+            let span = Span { r: [h, h, 0.0] };
+            let (sx, cx) = span.sin_cos(c[0], 0);
+            let (_, cy) = span.sin_cos(c[1], 1);
+            let (x, y) = (span.linear(c[0], [1.0, 0.0, 0.0]), span.linear(c[1], [0.0, 1.0, 0.0]));
+            let _ = cx;
+            let v = [sx, span.mul(&cy, &x), span.add(&span.constant(1.0), &span.mul(&x, &y))];
+            let u = span.normalized(&v).unwrap();
+            let num = span.dot_const(&nalgebra::Vector3::new(1.0, 2.0, 3.0), &u);
+            let den = span.recip(&span.add(&span.constant(1.0), &span.mul(&x, &x))).unwrap();
+            let f = span.mul(&num, &den);
+            for k in 0..=40 {
+                let (dx, dy) = (h * ((k % 9) as f64 / 4.0 - 1.0), h * ((k % 5) as f64 / 2.0 - 1.0));
+                let linear = f.value + f.grad[0] * dx + f.grad[1] * dy;
+                let e = (eval(c[0] + dx, c[1] + dy) - linear).abs();
+                assert!(e <= f.rem, "h {h}: |e| = {e:e} above {:e}", f.rem);
+            }
+            rems.push(f.rem);
+        }
+        assert!(rems[0] / rems[1] > 3.0 && rems[1] / rems[2] > 3.0, "{rems:?}");
+        let span = Span { r: [1.0; 3] };
+        assert!(span.recip(&span.linear(0.5, [1.0, 0.0, 0.0])).is_none());
+    }
+}

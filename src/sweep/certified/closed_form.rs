@@ -1,0 +1,478 @@
+//! The closed-form stage: the Agile Eye's DK modelled on regions of the box by first-order
+//! Taylor models (`affine.rs`) propagated through its closed form (`agile_eye/dk.rs`), and
+//! each measure maximised by a branch and bound on those models. It settles the pixels next
+//! to the singular curves, where the enclosures of `enclosure.rs` fail: those rest on a
+//! continuation bounded through `|A^-1|`, which grows without bound as a leg nears its
+//! singularity, while the closed form's derivatives grow only as `J = A^-1 B` does.
+//!
+//! **What it proves.** On a region, the closed form with the signs of the sweep's solution at
+//! the region's center (its non-trivial root `c / |c|` and the frame completed from it) is a
+//! solution of the closure equations wherever `|c|` and the completing cross product do not
+//! vanish. Where, over the whole region, they do not and every leg's product
+//! `s_i w_i . (u_i x v_i)` is at least the sweep's singular threshold, that solution lies in
+//! the nominal's working mode everywhere on the region, so it is the sweep's DK there (the
+//! four assembly modes lie in four distinct working modes): no continuation, and nothing
+//! assumed of the region's size. No region so modelled holds a singularity.
+//!
+//! **The measures**, each through a function `G` of the platform axes that grows with it
+//! ([`Goal::model`]): `sin alpha` (or `sin^2 alpha` where the region reaches the nominal
+//! axis) for the tilt, `+-tan(tau / 2) = +-T / W` for the twist either way
+//! (`T = sum_i (d0 x v0_i) . v_i`, `W = 1 + tr(R0^T R) >= 1`). A region's bound is its model's
+//! largest value, the linear part at the vertex its gradient points to plus the remainder;
+//! along an axis where the gradient outweighs the remainder, the maximum lies in a slab next
+//! to one face ([`Model::reduce`]), so the search narrows the region instead of splitting it.
+//! The values attained are the sweep's samples; a measure is settled once every region's
+//! bound is within `(1 + tol)` of them.
+
+use super::affine::{Affine, AffineVec, Span};
+use super::margin::MARGIN;
+use super::pixel::{Configuration, Sampler};
+use super::region::Region;
+use crate::sweep::nominal::SAMPLE_SINGULAR_SINE;
+use nalgebra::Vector3;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Every leg's product kept at least this far from zero on an enclosed region: the sweep's
+/// sample threshold, so that no sample of the region fails.
+const LEG_SINE: f64 = SAMPLE_SINGULAR_SINE * (1.0 + MARGIN);
+/// A region narrower than this share of `eps` that still cannot be enclosed ends the search.
+const SMALLEST: f64 = 1.0 / 4096.0;
+
+/// A measure attained in the box: its value (radians) and joint offsets.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Attained {
+    pub value: f64,
+    pub at: [f64; 3],
+}
+
+/// Both measures settled: attained values and proven upper bounds (radians).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Settled {
+    pub alpha: (f64, [f64; 3], f64),
+    pub beta: (f64, [f64; 3], f64),
+}
+
+/// A unit vector normal to the unit vector `d`.
+fn any_normal(d: &Vector3<f64>) -> Vector3<f64> {
+    let e = if d.x.abs() < 0.6 { Vector3::x() } else { Vector3::y() };
+    d.cross(&e).normalize()
+}
+
+/// The value part of a vector of models.
+fn values(a: &AffineVec) -> Vector3<f64> {
+    Vector3::new(a[0].value, a[1].value, a[2].value)
+}
+
+/// The sweep's DK on `region`, as models of the platform axes `v_i` in the nominal's working
+/// mode, from the closed form with the signs of `center`'s solution; `None` where the region
+/// cannot be shown free of the closed form's degeneracies and of leg singularities.
+fn enclose(px: &Sampler, span: &Span, region: &Region, center: &Configuration) -> Option<[AffineVec; 3]> {
+    let n = px.n;
+    let w: [AffineVec; 3] = std::array::from_fn(|i| {
+        let (s, c) = span.sin_cos(region.c[i], i);
+        std::array::from_fn(|k| span.add(&span.scale(&c, n.w0[i][k]), &span.scale(&s, n.uw0[i][k])))
+    });
+    // The non-trivial root c = (-f c3, -f s3, e) of `agile_eye/dk.rs`.
+    let neg = |a: &Affine| span.scale(a, -1.0);
+    let (s1, c1) = (neg(&w[0][1]), w[0][2]);
+    let (c2, s2) = (w[1][0], neg(&w[1][2]));
+    let (s3, c3) = (neg(&w[2][0]), w[2][1]);
+    let e = span.sub(&span.mul(&c1, &s2), &span.mul(&span.mul(&s1, &c2), &span.mul(&s3, &c3)));
+    let f = span.add(&span.mul(&span.mul(&c1, &c2), &c3), &span.mul(&span.mul(&s1, &s2), &s3));
+    let v3 = span.normalized(&[neg(&span.mul(&f, &c3)), neg(&span.mul(&f, &s3)), e])?;
+    // The frame completed from the larger of v3 x w1 and v3 x w2 at the region's center.
+    let at_center = values(&v3);
+    let (v1, v2) = if at_center.cross(&values(&w[0])).norm_squared() >= at_center.cross(&values(&w[1])).norm_squared() {
+        let v1 = span.normalized(&span.cross(&v3, &w[0]))?;
+        (v1, span.cross(&v3, &v1))
+    } else {
+        let v2 = span.normalized(&span.cross(&v3, &w[1]))?;
+        (span.cross(&v2, &v3), v2)
+    };
+    let mut v = [v1, v2, v3];
+    for (k, axis) in v.iter_mut().enumerate() {
+        let d = center.v[k].dot(&values(axis));
+        if !(d.abs() > 0.5) {
+            return None;
+        }
+        if d < 0.0 {
+            *axis = axis.map(|a| neg(&a));
+        }
+    }
+    // s_i w_i . (u_i x v_i), with e1 x v = (0, -vz, vy), e2 x v = (vz, 0, -vx), e3 x v = (-vy, vx, 0).
+    let product =
+        |i: usize, (a, b): (usize, usize)| span.sub(&span.mul(&w[i][a], &v[i][b]), &span.mul(&w[i][b], &v[i][a]));
+    let products = [product(0, (2, 1)), product(1, (0, 2)), product(2, (1, 0))];
+    (0..3).all(|i| span.range(&span.scale(&products[i], n.signs[i])).0 >= LEG_SINE).then_some(v)
+}
+
+/// The measure a search maximises.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Goal {
+    Tilt,
+    TwistUp,
+    TwistDown,
+}
+
+impl Goal {
+    /// The goal's value at a sample, radians.
+    fn value(self, s: &super::pixel::Sample) -> f64 {
+        match self {
+            Goal::Tilt => s.alpha(),
+            Goal::TwistUp => s.tau(),
+            Goal::TwistDown => -s.tau(),
+        }
+    }
+
+    /// A model of a function of the measure on the region that grows with it, with the
+    /// one-sided excess `extra` its upper bound adds (see [`Model`]). For the tilt, with
+    /// `d1 = sum_k a_k v_k` and its part normal to `d0` written `(pa, pb)` in a basis
+    /// `(u, d0 x u)`, `u` along that part at the best tilt attained: where `pa > 0` on the
+    /// region, `pa <= sin alpha = |(pa, pb)| <= pa + sup pb^2 / (2 inf pa)`; elsewhere
+    /// `sin^2 alpha = pa^2 + pb^2`. For the twist, `+-T / W = +-tan(tau / 2)`.
+    fn model(self, px: &Sampler, span: &Span, v: &[AffineVec; 3], u: &Vector3<f64>) -> Option<Model> {
+        let n = px.n;
+        if self == Goal::Tilt {
+            // d1 = sum_k a_k v_k, and its components along e.
+            let d1: AffineVec = std::array::from_fn(|m| {
+                let terms: [Affine; 3] = std::array::from_fn(|k| span.scale(&v[k][m], n.a[k]));
+                span.add(&span.add(&terms[0], &terms[1]), &terms[2])
+            });
+            let along = |e: &Vector3<f64>| span.dot_const(e, &d1);
+            // alpha below 90 deg on the region, where sin alpha grows with it.
+            if !(span.range(&along(&n.d0)).0 > 0.0) {
+                return None;
+            }
+            let (pa, pb) = (along(u), along(&n.d0.cross(u)));
+            let ((pa_lo, _), (pb_lo, pb_hi)) = (span.range(&pa), span.range(&pb));
+            if pa_lo > 0.0 {
+                let pb_sup = pb_lo.abs().max(pb_hi.abs());
+                let extra = pb_sup * pb_sup / (2.0 * pa_lo) * (1.0 + MARGIN);
+                return Some(Model { f: pa, extra, units: Units::Sine });
+            }
+            return Some(Model {
+                f: span.add(&span.mul(&pa, &pa), &span.mul(&pb, &pb)),
+                extra: 0.0,
+                units: Units::SineSquared,
+            });
+        }
+        let sum = |k: &[Vector3<f64>; 3]| {
+            let terms: [Affine; 3] = std::array::from_fn(|i| span.dot_const(&k[i], &v[i]));
+            span.add(&span.add(&terms[0], &terms[1]), &terms[2])
+        };
+        let t = sum(&n.g);
+        let w = span.add(&span.constant(1.0), &sum(&n.v0));
+        // Every rotation of the region within 120 deg of the nominal, as the sweep requires.
+        if !(span.range(&w).0 >= 1.0) {
+            return None;
+        }
+        let ratio = span.mul(&t, &span.recip(&w)?);
+        let f = if self == Goal::TwistUp { ratio } else { span.scale(&ratio, -1.0) };
+        Some(Model { f, extra: 0.0, units: Units::HalfTangent })
+    }
+}
+
+/// What a goal's model measures: `sin alpha`, `sin^2 alpha` or `tan(tau / 2)`.
+#[derive(Clone, Copy, Debug)]
+enum Units {
+    Sine,
+    SineSquared,
+    HalfTangent,
+}
+
+impl Units {
+    /// Radians from a bound.
+    fn radians(self, x: f64) -> f64 {
+        match self {
+            Units::Sine => x.clamp(0.0, 1.0).asin(),
+            Units::SineSquared => x.clamp(0.0, 1.0).sqrt().asin(),
+            Units::HalfTangent => 2.0 * x.atan(),
+        }
+    }
+}
+
+/// A goal's model on a region: a function `G` of the measure, increasing with it, with
+/// `f <= G <= f + extra` pointwise for the model `f`.
+struct Model {
+    f: Affine,
+    extra: f64,
+    units: Units,
+}
+
+impl Model {
+    /// The bound of the measure on the region, radians.
+    fn upper(&self, span: &Span) -> f64 {
+        self.units.radians(span.range(&self.f).1 + self.extra)
+    }
+
+    /// The part of `region` that holds the maximum: along an axis where
+    /// `|df / d delta_j| (2 r_j) > 2 rem + extra`, any point farther than
+    /// `s_j = (2 rem + extra) / |df / d delta_j|` from the face the gradient points to is below
+    /// the point of that face with its other offsets (`G(p') - G(p) >= f(p') - f(p) - extra
+    /// >= |g_j| (distance) - 2 rem - extra`), so the maximum lies within `s_j` of that face.
+    fn reduce(&self, region: &Region) -> Region {
+        let mut reduced = *region;
+        for j in 0..3 {
+            let (g, r) = (self.f.grad[j], region.r[j]);
+            let s = (2.0 * self.f.rem + self.extra) / g.abs() * (1.0 + MARGIN);
+            if r > 0.0 && s < r {
+                let face = region.c[j] + r.copysign(g);
+                reduced.c[j] = face - (0.5 * s).copysign(g);
+                reduced.r[j] = 0.5 * s;
+            }
+        }
+        reduced
+    }
+}
+
+/// A region waiting, by the bound its parent left.
+struct Pending(f64, Region);
+
+impl PartialEq for Pending {
+    fn eq(&self, o: &Self) -> bool {
+        self.0 == o.0
+    }
+}
+impl Eq for Pending {}
+impl PartialOrd for Pending {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Pending {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+
+/// The halves of `region` across the axes along which the model's linear part varies by at
+/// least [`WIDE`] of its largest variation along one axis (splitting the others would hardly
+/// tighten the bound), and across any other axis [`ELONGATION`] times longer than the
+/// shortest of those.
+fn split_wide(region: &Region, f: &Affine) -> impl Iterator<Item = Region> + use<> {
+    let spread: [f64; 3] = std::array::from_fn(|j| f.grad[j].abs() * region.r[j]);
+    let widest = spread[0].max(spread[1]).max(spread[2]);
+    let wide: [bool; 3] = std::array::from_fn(|j| region.r[j] > 0.0 && spread[j] >= WIDE * widest);
+    let shortest = (0..3).filter(|&j| wide[j]).map(|j| region.r[j]).fold(f64::INFINITY, f64::min);
+    let mut kept = *region;
+    let mut narrow = [0.0; 3];
+    for j in 0..3 {
+        if !wide[j] && region.r[j] < ELONGATION * shortest {
+            (narrow[j], kept.r[j]) = (region.r[j], 0.0);
+        }
+    }
+    kept.split().map(move |mut child| {
+        for (r, &whole) in child.r.iter_mut().zip(&narrow) {
+            if whole > 0.0 {
+                *r = whole;
+            }
+        }
+        child
+    })
+}
+
+/// Regions are split at most this much longer along an axis left whole than along the axes
+/// split ([`split_wide`]): the remainders also grow with those axes.
+const ELONGATION: f64 = 4.0;
+
+/// See [`split_wide`].
+const WIDE: f64 = 0.125;
+
+/// What the searches of a pixel have attained, shared by its three goals: alpha, beta
+/// (`|tau|`, the twist either way), and the direction of the best tilt's axis.
+struct Search {
+    alpha: Attained,
+    beta: Attained,
+    tol: f64,
+    /// `u`, the unit part of the best tilt's axis normal to `d0`.
+    toward: Vector3<f64>,
+}
+
+impl Search {
+    /// The bound at or below which `goal` needs no more: `(1 + tol)` times what is attained,
+    /// just inside.
+    fn limit(&self, goal: Goal) -> f64 {
+        let attained = if goal == Goal::Tilt { self.alpha.value } else { self.beta.value };
+        attained * (1.0 + self.tol) * (1.0 - MARGIN)
+    }
+
+    /// Takes the measures of a sample at `at`.
+    fn attain(&mut self, px: &Sampler, s: &super::pixel::Sample, at: [f64; 3]) {
+        if s.alpha() > self.alpha.value {
+            self.alpha = Attained { value: s.alpha(), at };
+            if let Some(u) = px.n.normal_part(&s.m.d1).try_normalize(1e-9) {
+                self.toward = px.n.normal_part(&u).normalize();
+            }
+        }
+        if s.tau().abs() > self.beta.value {
+            self.beta = Attained { value: s.tau().abs(), at };
+        }
+    }
+}
+
+/// Maximises `goal` over the box, best first, within `budget` regions: the largest bound
+/// left (radians), at most its limit, where it closes.
+fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f64> {
+    let mut open = BinaryHeap::from([Pending(f64::INFINITY, Region::whole(px.eps()))]);
+    let mut left = f64::NEG_INFINITY;
+    let smallest = px.eps() * SMALLEST;
+    for _ in 0..budget {
+        let Some(Pending(upper, region)) = open.pop() else { return Some(left) };
+        if upper <= s.limit(goal) {
+            return Some(left.max(upper));
+        }
+        let center = px.configuration(region.c).ok()?;
+        s.attain(px, &center.sample, region.c);
+        if region.is_point() {
+            left = left.max(goal.value(&center.sample));
+            continue;
+        }
+        let span = Span { r: region.r };
+        let Some(v) = enclose(px, &span, &region, &center) else {
+            if !region.r.iter().any(|&r| r > smallest) {
+                return None;
+            }
+            open.extend(region.split().map(|child| Pending(upper, child)));
+            continue;
+        };
+        let holds_best = (0..3).all(|j| (s.alpha.at[j] - region.c[j]).abs() <= region.r[j]);
+        let own = px.n.normal_part(&center.sample.m.d1).try_normalize(1e-9).map(|u| px.n.normal_part(&u).normalize());
+        let u = if holds_best { s.toward } else { own.unwrap_or(s.toward) };
+        let model = goal.model(px, &span, &v, &u)?;
+        let bound = model.upper(&span).min(upper);
+        let toward = std::array::from_fn(|j| region.c[j] + region.r[j].copysign(model.f.grad[j]));
+        if let Ok(sample) = px.sample(toward) {
+            s.attain(px, &sample, toward);
+        }
+        if bound <= s.limit(goal) {
+            left = left.max(bound);
+            continue;
+        }
+        let reduced = model.reduce(&region);
+        if reduced != region {
+            open.push(Pending(bound, reduced));
+        } else {
+            open.extend(split_wide(&region, &model.f).map(|child| Pending(bound, child)));
+        }
+    }
+    None
+}
+
+/// Settles both measures of the pixel of `px` by the closed-form branch and bound, from the
+/// values `alpha` and `beta` already attained, to the relative tolerance `tol`, spending at
+/// most `budget` regions per goal; `None` where it cannot.
+pub(super) fn settle(px: &Sampler, alpha: Attained, beta: Attained, tol: f64, budget: usize) -> Option<Settled> {
+    let toward = px.sample(alpha.at).ok().and_then(|a| px.n.normal_part(&a.m.d1).try_normalize(1e-9));
+    let toward = toward.map_or_else(|| any_normal(&px.n.d0), |u| px.n.normal_part(&u).normalize());
+    let mut s = Search { alpha, beta, tol, toward };
+    let alpha_upper = maximize(px, Goal::Tilt, &mut s, budget)?;
+    let up = maximize(px, Goal::TwistUp, &mut s, budget)?;
+    let down = maximize(px, Goal::TwistDown, &mut s, budget)?;
+    // The tilt's limit may have been met before a later goal's sample raised alpha.
+    let alpha_upper = alpha_upper.max(s.alpha.value);
+    if !(alpha_upper <= s.alpha.value * (1.0 + tol)) {
+        return None;
+    }
+    Some(Settled {
+        alpha: (s.alpha.value, s.alpha.at, alpha_upper),
+        beta: (s.beta.value, s.beta.at, up.max(down).max(s.beta.value)),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::sweep::certified::enclosure::enclose as enclose_by_continuation;
+    use crate::sweep::{Raster, nominal_at};
+    use crate::tilt_torsion::TiltTorsion;
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
+    /// Nominal poses of sigma = 120 deg (P = 181) whose whole box the continuation cannot
+    /// enclose: next to the C- curves, where this stage takes the pixels.
+    fn hard_nominals(eps_deg: f64, count: usize) -> Vec<crate::sweep::nominal::Nominal> {
+        let raster = Raster { pixels: 181, theta_max: 90f64.to_radians() };
+        (0..raster.len())
+            .filter_map(|i| raster.phi_theta_at(i))
+            .filter_map(|(p, t)| {
+                nominal_at(TiltTorsion::new(p, t, 120f64.to_radians()), eps_deg.to_radians(), WorkingMode::HOME)
+            })
+            .filter(|n| enclose_by_continuation(&Sampler::new(n), &Region::whole(n.eps)).is_err())
+            .step_by(7)
+            .take(count)
+            .collect()
+    }
+
+    #[test]
+    fn the_models_hold_against_the_sweeps_dk_where_the_continuation_fails() {
+        // On the whole box, an octant and a corner region of each pose: at random offsets the
+        // sweep's own DK solution lies within each platform axis model's remainder of its
+        // linear part, and the remainders are not vacuous.
+        let mut rng = StdRng::seed_from_u64(0x5eed_0fc1_05ed);
+        let (mut checked, mut worst) = (0, 0.0f64);
+        for n in hard_nominals(0.01, 40).iter().chain(&hard_nominals(0.1, 20)) {
+            let px = Sampler::new(n);
+            let e = n.eps;
+            let regions = [
+                Region::whole(e),
+                Region { c: [e / 2.0, -e / 2.0, e / 2.0], r: [e / 2.0; 3] },
+                Region { c: [e * 0.875; 3], r: [e / 8.0; 3] },
+            ];
+            for region in regions {
+                let Ok(center) = px.configuration(region.c) else { continue };
+                let span = Span { r: region.r };
+                let Some(v) = enclose(&px, &span, &region, &center) else { continue };
+                for _ in 0..50 {
+                    let d: [f64; 3] = std::array::from_fn(|j| region.c[j] + rng.random_range(-1.0..=1.0) * region.r[j]);
+                    let at = px.configuration(d).expect("a modelled region holds no singularity");
+                    for (k, axis) in v.iter().enumerate() {
+                        for (m, model) in axis.iter().enumerate() {
+                            let linear =
+                                model.value + (0..3).map(|j| model.grad[j] * (d[j] - region.c[j])).sum::<f64>();
+                            let error = (at.v[k][m] - linear).abs();
+                            assert!(error <= model.rem + 1e-14, "axis {k}[{m}]: {error:e} above {:e}", model.rem);
+                            worst = worst.max(error / model.rem.max(1e-300));
+                        }
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 3000, "only {checked} points checked");
+        assert!(worst > 0.01, "the remainders are far above every error: {worst}");
+    }
+
+    #[test]
+    fn settled_maxima_are_never_beaten_by_dense_sampling() {
+        // Each pose's box sampled on a 13^3 grid and at 2000 random offsets: no sample above
+        // the proven bounds, and the bounds within the tolerance of what is attained.
+        let mut rng = StdRng::seed_from_u64(0xdecade);
+        let (mut settled, mut closest) = (0, f64::INFINITY);
+        for n in hard_nominals(0.01, 12).iter().chain(&hard_nominals(0.1, 12)) {
+            let px = Sampler::new(n);
+            let corner = |f: &dyn Fn(&super::super::pixel::Sample) -> f64| {
+                px.solved_corners()
+                    .map(|s| Attained { value: f(&s), at: s.offsets })
+                    .fold(Attained { value: 0.0, at: [0.0; 3] }, |a, b| if b.value > a.value { b } else { a })
+            };
+            let (alpha, beta) = (corner(&|s| s.alpha()), corner(&|s| s.tau().abs()));
+            let Some(s) = settle(&px, alpha, beta, 1e-4, 65536) else { continue };
+            settled += 1;
+            assert!(s.alpha.2 <= s.alpha.0 * (1.0 + 1e-4) && s.beta.2 <= s.beta.0 * (1.0 + 1e-4), "{s:?}");
+            let e = n.eps;
+            let grid =
+                (0..13usize.pow(3)).map(|k| [k % 13, k / 13 % 13, k / 169].map(|t| -e + 2.0 * e * t as f64 / 12.0));
+            let random: Vec<[f64; 3]> = (0..2000).map(|_| std::array::from_fn(|_| rng.random_range(-e..=e))).collect();
+            for d in grid.chain(random) {
+                let sample = px.sample(d).expect("a settled box holds no singularity");
+                assert!(sample.alpha() <= s.alpha.2, "alpha {} above {:?} at {d:?}", sample.alpha(), s.alpha);
+                assert!(sample.tau().abs() <= s.beta.2, "beta {} above {:?} at {d:?}", sample.tau(), s.beta);
+                closest = closest.min((s.alpha.2 - sample.alpha()) / s.alpha.2);
+            }
+        }
+        assert!(settled >= 20, "only {settled} poses settled");
+        // Not vacuous: some sample comes within the tolerance of its bound.
+        assert!(closest <= 1e-4, "no sample within 1e-4 of its bound: {closest}");
+    }
+}
