@@ -76,6 +76,12 @@ impl Span {
         self.rounded(a.value - b.value, std::array::from_fn(|j| a.grad[j] - b.grad[j]), a.rem + b.rem)
     }
 
+    /// `k a + l b` for constants `k`, `l`.
+    pub fn combine(&self, a: &Affine, k: f64, b: &Affine, l: f64) -> Affine {
+        let grad = std::array::from_fn(|j| k * a.grad[j] + l * b.grad[j]);
+        self.rounded(k * a.value + l * b.value, grad, k.abs() * a.rem + l.abs() * b.rem)
+    }
+
     /// `k a` for a constant `k`.
     pub fn scale(&self, a: &Affine, k: f64) -> Affine {
         self.rounded(k * a.value, a.grad.map(|g| k * g), k.abs() * a.rem)

@@ -71,7 +71,7 @@ fn enclose(px: &Sampler, span: &Span, region: &Region, center: &Configuration) -
     let n = px.n;
     let w: [AffineVec; 3] = std::array::from_fn(|i| {
         let (s, c) = span.sin_cos(region.c[i], i);
-        std::array::from_fn(|k| span.add(&span.scale(&c, n.w0[i][k]), &span.scale(&s, n.uw0[i][k])))
+        std::array::from_fn(|k| span.combine(&c, n.w0[i][k], &s, n.uw0[i][k]))
     });
     // The non-trivial root c = (-f c3, -f s3, e) of `agile_eye/dk.rs`.
     let neg = |a: &Affine| span.scale(a, -1.0);
@@ -104,7 +104,12 @@ fn enclose(px: &Sampler, span: &Span, region: &Region, center: &Configuration) -
     let product =
         |i: usize, (a, b): (usize, usize)| span.sub(&span.mul(&w[i][a], &v[i][b]), &span.mul(&w[i][b], &v[i][a]));
     let products = [product(0, (2, 1)), product(1, (0, 2)), product(2, (1, 0))];
-    (0..3).all(|i| span.range(&span.scale(&products[i], n.signs[i])).0 >= LEG_SINE).then_some(v)
+    (0..3)
+        .all(|i| {
+            let (lo, hi) = span.range(&products[i]);
+            (if n.signs[i] > 0.0 { lo } else { -hi }) >= LEG_SINE
+        })
+        .then_some(v)
 }
 
 /// The measure a search maximises.
@@ -206,6 +211,16 @@ impl Model {
         self.units.radians(span.range(&self.f).1 + self.extra)
     }
 
+    /// The bound the model of `region` gives on a part of it, `child`: its linear part's
+    /// largest value there plus the remainder (which holds on the whole region).
+    fn upper_on(&self, region: &Region, child: &Region) -> f64 {
+        let linear = (0..3)
+            .map(|j| self.f.grad[j] * (child.c[j] - region.c[j]) + self.f.grad[j].abs() * child.r[j])
+            .sum::<f64>();
+        let top = self.f.value + linear;
+        self.units.radians(top + top.abs() * 4.0 * f64::EPSILON + self.f.rem + self.extra)
+    }
+
     /// The part of `region` that holds the maximum: along an axis where
     /// `|df / d delta_j| (2 r_j) > 2 rem + extra`, any point farther than
     /// `s_j = (2 rem + extra) / |df / d delta_j|` from the face the gradient points to is below
@@ -274,10 +289,11 @@ fn split_wide(region: &Region, f: &Affine) -> impl Iterator<Item = Region> + use
 
 /// Regions are split at most this much longer along an axis left whole than along the axes
 /// split ([`split_wide`]): the remainders also grow with those axes.
-const ELONGATION: f64 = 4.0;
+const ELONGATION: f64 = 2.0;
 
-/// See [`split_wide`].
-const WIDE: f64 = 0.125;
+/// See [`split_wide`]: the axis along which the linear part varies most, and any within 1 %
+/// of it (the other axes' contributions are bounded by the parent's model, `Model::upper_on`).
+const WIDE: f64 = 0.99;
 
 /// What the searches of a pixel have attained, shared by its three goals: alpha, beta
 /// (`|tau|`, the twist either way), and the direction of the best tilt's axis.
@@ -350,10 +366,17 @@ fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f
             continue;
         }
         let reduced = model.reduce(&region);
-        if reduced != region {
-            open.push(Pending(bound, reduced));
-        } else {
-            open.extend(split_wide(&region, &model.f).map(|child| Pending(bound, child)));
+        let parts: Vec<Region> =
+            if reduced != region { vec![reduced] } else { split_wide(&region, &model.f).collect() };
+        // Each part under the region's own model: most parts far from the maximum are left
+        // without being modelled themselves.
+        for part in parts {
+            let part_bound = model.upper_on(&region, &part).min(bound);
+            if part_bound <= s.limit(goal) {
+                left = left.max(part_bound);
+            } else {
+                open.push(Pending(part_bound, part));
+            }
         }
     }
     None

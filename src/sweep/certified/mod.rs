@@ -64,8 +64,8 @@ pub struct Certified {
 impl Certified {
     /// The default relative gap, `--tol`.
     pub const DEFAULT_TOL: f64 = 1e-4;
-    /// The default limit on regions per measure and pixel, `--budget`: far above the 710 and
-    /// 14,785 that the closed-form stage's hardest goal takes in the default sweeps at
+    /// The default limit on regions per measure and pixel, `--budget`: far above the 662 and
+    /// 15,030 that the closed-form stage's hardest goal takes in the default sweeps at
     /// eps = 0.01 and 0.1 deg (docs/method.md, section 3.8).
     pub const DEFAULT_BUDGET: u32 = 65536;
 }
