@@ -16,7 +16,7 @@
 //!
 //! **The measures**, each through a function `G` of the platform axes that grows with it
 //! ([`Goal::model`]): `sin alpha` (or `sin^2 alpha` where the region reaches the nominal
-//! axis) for the tilt, `+-tan(tau / 2) = +-T / W` for the twist either way
+//! axis) for the tilt, `|tan(tau / 2)| = |T / W|` for the twist either way
 //! (`T = sum_i (d0 x v0_i) . v_i`, `W = 1 + tr(R0^T R) >= 1`). A region's bound is its model's
 //! largest value, the linear part at the vertex its gradient points to plus the remainder;
 //! along an axis where the gradient outweighs the remainder, the maximum lies in a slab next
@@ -116,8 +116,8 @@ fn enclose(px: &Sampler, span: &Span, region: &Region, center: &Configuration) -
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Goal {
     Tilt,
-    TwistUp,
-    TwistDown,
+    /// `beta = |tau|`, the twist either way.
+    Twist,
 }
 
 impl Goal {
@@ -125,8 +125,7 @@ impl Goal {
     fn value(self, s: &super::pixel::Sample) -> f64 {
         match self {
             Goal::Tilt => s.alpha(),
-            Goal::TwistUp => s.tau(),
-            Goal::TwistDown => -s.tau(),
+            Goal::Twist => s.tau().abs(),
         }
     }
 
@@ -154,13 +153,10 @@ impl Goal {
             if pa_lo > 0.0 {
                 let pb_sup = pb_lo.abs().max(pb_hi.abs());
                 let extra = pb_sup * pb_sup / (2.0 * pa_lo) * (1.0 + MARGIN);
-                return Some(Model { f: pa, extra, units: Units::Sine });
+                return Some(Model { f: pa, extra, units: Units::Sine, absolute: false });
             }
-            return Some(Model {
-                f: span.add(&span.mul(&pa, &pa), &span.mul(&pb, &pb)),
-                extra: 0.0,
-                units: Units::SineSquared,
-            });
+            let f = span.add(&span.mul(&pa, &pa), &span.mul(&pb, &pb));
+            return Some(Model { f, extra: 0.0, units: Units::SineSquared, absolute: false });
         }
         let sum = |k: &[Vector3<f64>; 3]| {
             let terms: [Affine; 3] = std::array::from_fn(|i| span.dot_const(&k[i], &v[i]));
@@ -173,8 +169,17 @@ impl Goal {
             return None;
         }
         let ratio = span.mul(&t, &span.recip(&w)?);
-        let f = if self == Goal::TwistUp { ratio } else { span.scale(&ratio, -1.0) };
-        Some(Model { f, extra: 0.0, units: Units::HalfTangent })
+        // |T / W| is T / W or its opposite where the twist keeps its sign on the region;
+        // elsewhere it is bounded by the larger end of the range.
+        let (lo, hi) = span.range(&ratio);
+        let (f, absolute) = if lo > 0.0 {
+            (ratio, false)
+        } else if hi < 0.0 {
+            (span.scale(&ratio, -1.0), false)
+        } else {
+            (ratio, true)
+        };
+        Some(Model { f, extra: 0.0, units: Units::HalfTangent, absolute })
     }
 }
 
@@ -198,27 +203,38 @@ impl Units {
 }
 
 /// A goal's model on a region: a function `G` of the measure, increasing with it, with
-/// `f <= G <= f + extra` pointwise for the model `f`.
+/// `f <= G <= f + extra` pointwise for the model `f` (or, where `absolute`, `G = |f|`).
 struct Model {
     f: Affine,
     extra: f64,
     units: Units,
+    absolute: bool,
 }
 
 impl Model {
     /// The bound of the measure on the region, radians.
     fn upper(&self, span: &Span) -> f64 {
-        self.units.radians(span.range(&self.f).1 + self.extra)
+        let (lo, hi) = span.range(&self.f);
+        self.units.radians(if self.absolute { hi.max(-lo) } else { hi } + self.extra)
     }
 
     /// The bound the model of `region` gives on a part of it, `child`: its linear part's
     /// largest value there plus the remainder (which holds on the whole region).
     fn upper_on(&self, region: &Region, child: &Region) -> f64 {
-        let linear = (0..3)
-            .map(|j| self.f.grad[j] * (child.c[j] - region.c[j]) + self.f.grad[j].abs() * child.r[j])
-            .sum::<f64>();
-        let top = self.f.value + linear;
+        let shift = (0..3).map(|j| self.f.grad[j] * (child.c[j] - region.c[j])).sum::<f64>();
+        let spread = (0..3).map(|j| self.f.grad[j].abs() * child.r[j]).sum::<f64>();
+        let (top, bottom) = (self.f.value + shift + spread, self.f.value + shift - spread);
+        let top = if self.absolute { top.max(-bottom) } else { top };
         self.units.radians(top + top.abs() * 4.0 * f64::EPSILON + self.f.rem + self.extra)
+    }
+
+    /// The vertex of `region` where the model's linear part (its magnitude, where `absolute`)
+    /// is largest.
+    fn toward(&self, region: &Region) -> [f64; 3] {
+        let spread = (0..3).map(|j| self.f.grad[j].abs() * region.r[j]).sum::<f64>();
+        let down = self.absolute && -(self.f.value - spread) > self.f.value + spread;
+        let way = if down { -1.0 } else { 1.0 };
+        std::array::from_fn(|j| region.c[j] + region.r[j].copysign(way * self.f.grad[j]))
     }
 
     /// The part of `region` that holds the maximum: along an axis where
@@ -228,6 +244,9 @@ impl Model {
     /// >= |g_j| (distance) - 2 rem - extra`), so the maximum lies within `s_j` of that face.
     fn reduce(&self, region: &Region) -> Region {
         let mut reduced = *region;
+        if self.absolute {
+            return reduced;
+        }
         for j in 0..3 {
             let (g, r) = (self.f.grad[j], region.r[j]);
             let s = (2.0 * self.f.rem + self.extra) / g.abs() * (1.0 + MARGIN);
@@ -295,7 +314,7 @@ const ELONGATION: f64 = 2.0;
 /// of it (the other axes' contributions are bounded by the parent's model, `Model::upper_on`).
 const WIDE: f64 = 0.99;
 
-/// What the searches of a pixel have attained, shared by its three goals: alpha, beta
+/// What the searches of a pixel have attained, shared by its two goals: alpha, beta
 /// (`|tau|`, the twist either way), and the direction of the best tilt's axis.
 struct Search {
     alpha: Attained,
@@ -357,7 +376,7 @@ fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f
         let u = if holds_best { s.toward } else { own.unwrap_or(s.toward) };
         let model = goal.model(px, &span, &v, &u)?;
         let bound = model.upper(&span).min(upper);
-        let toward = std::array::from_fn(|j| region.c[j] + region.r[j].copysign(model.f.grad[j]));
+        let toward = model.toward(&region);
         if let Ok(sample) = px.sample(toward) {
             s.attain(px, &sample, toward);
         }
@@ -390,8 +409,7 @@ pub(super) fn settle(px: &Sampler, alpha: Attained, beta: Attained, tol: f64, bu
     let toward = toward.map_or_else(|| any_normal(&px.n.d0), |u| px.n.normal_part(&u).normalize());
     let mut s = Search { alpha, beta, tol, toward };
     let alpha_upper = maximize(px, Goal::Tilt, &mut s, budget)?;
-    let up = maximize(px, Goal::TwistUp, &mut s, budget)?;
-    let down = maximize(px, Goal::TwistDown, &mut s, budget)?;
+    let beta_upper = maximize(px, Goal::Twist, &mut s, budget)?;
     // The tilt's limit may have been met before a later goal's sample raised alpha.
     let alpha_upper = alpha_upper.max(s.alpha.value);
     if !(alpha_upper <= s.alpha.value * (1.0 + tol)) {
@@ -399,7 +417,7 @@ pub(super) fn settle(px: &Sampler, alpha: Attained, beta: Attained, tol: f64, bu
     }
     Some(Settled {
         alpha: (s.alpha.value, s.alpha.at, alpha_upper),
-        beta: (s.beta.value, s.beta.at, up.max(down).max(s.beta.value)),
+        beta: (s.beta.value, s.beta.at, beta_upper.max(s.beta.value)),
     })
 }
 
