@@ -34,12 +34,6 @@ pub(super) struct Affine {
 }
 
 impl Span {
-    /// `sup |f - value|`.
-    #[inline(always)]
-    pub fn dev(&self, f: &Affine) -> f64 {
-        f.dev
-    }
-
     /// The smallest and largest values of `f` on the region.
     #[inline(always)]
     pub fn range(&self, f: &Affine) -> (f64, f64) {
@@ -68,35 +62,47 @@ impl Span {
         (self.rounded(s, gs, rem), self.rounded(co, gc, rem))
     }
 
+    #[inline(always)]
     pub fn add(&self, a: &Affine, b: &Affine) -> Affine {
-        self.rounded(a.value + b.value, std::array::from_fn(|j| a.grad[j] + b.grad[j]), a.rem + b.rem)
+        let (x, y) = (&a.grad, &b.grad);
+        self.rounded(a.value + b.value, [x[0] + y[0], x[1] + y[1], x[2] + y[2]], a.rem + b.rem)
     }
 
+    #[inline(always)]
     pub fn sub(&self, a: &Affine, b: &Affine) -> Affine {
-        self.rounded(a.value - b.value, std::array::from_fn(|j| a.grad[j] - b.grad[j]), a.rem + b.rem)
+        let (x, y) = (&a.grad, &b.grad);
+        self.rounded(a.value - b.value, [x[0] - y[0], x[1] - y[1], x[2] - y[2]], a.rem + b.rem)
     }
 
     /// `k a + l b` for constants `k`, `l`.
+    #[inline(always)]
     pub fn combine(&self, a: &Affine, k: f64, b: &Affine, l: f64) -> Affine {
-        let grad = std::array::from_fn(|j| k * a.grad[j] + l * b.grad[j]);
+        let (x, y) = (&a.grad, &b.grad);
+        let grad = [k * x[0] + l * y[0], k * x[1] + l * y[1], k * x[2] + l * y[2]];
         self.rounded(k * a.value + l * b.value, grad, k.abs() * a.rem + l.abs() * b.rem)
     }
 
     /// `k a` for a constant `k`.
+    #[inline(always)]
     pub fn scale(&self, a: &Affine, k: f64) -> Affine {
-        self.rounded(k * a.value, a.grad.map(|g| k * g), k.abs() * a.rem)
+        let x = &a.grad;
+        self.rounded(k * a.value, [k * x[0], k * x[1], k * x[2]], k.abs() * a.rem)
     }
 
+    #[inline(always)]
     pub fn mul(&self, a: &Affine, b: &Affine) -> Affine {
-        let grad = std::array::from_fn(|j| a.value * b.grad[j] + b.value * a.grad[j]);
-        let rem = a.value.abs() * b.rem + b.value.abs() * a.rem + self.dev(a) * self.dev(b);
-        self.rounded(a.value * b.value, grad, rem)
+        let (x, y, p, q) = (&a.grad, &b.grad, a.value, b.value);
+        let grad = [p * y[0] + q * x[0], p * y[1] + q * x[1], p * y[2] + q * x[2]];
+        let rem = p.abs() * b.rem + q.abs() * a.rem + a.dev * b.dev;
+        self.rounded(p * q, grad, rem)
     }
 
     /// `phi(a)` from `phi(value)`, `phi'(value)` and a bound of `|phi''|` on the range.
+    #[inline(always)]
     fn unary(&self, a: &Affine, phi: f64, slope: f64, curvature: f64) -> Affine {
-        let dev = self.dev(a);
-        self.rounded(phi, a.grad.map(|g| slope * g), slope.abs() * a.rem + 0.5 * curvature * dev * dev)
+        let (x, dev) = (&a.grad, a.dev);
+        let grad = [slope * x[0], slope * x[1], slope * x[2]];
+        self.rounded(phi, grad, slope.abs() * a.rem + 0.5 * curvature * dev * dev)
     }
 
     /// `1 / a`, `|phi''| = 2 / |x|^3`; `None` where the range may hold zero.
@@ -133,26 +139,35 @@ impl Span {
 pub(super) type AffineVec = [Affine; 3];
 
 impl Span {
+    #[inline(always)]
     pub fn dot(&self, a: &AffineVec, b: &AffineVec) -> Affine {
         let s = self.add(&self.mul(&a[0], &b[0]), &self.mul(&a[1], &b[1]));
         self.add(&s, &self.mul(&a[2], &b[2]))
     }
 
     /// `k . a` for a constant vector `k`.
+    #[inline(always)]
     pub fn dot_const(&self, k: &nalgebra::Vector3<f64>, a: &AffineVec) -> Affine {
-        let grad = std::array::from_fn(|j| k.x * a[0].grad[j] + k.y * a[1].grad[j] + k.z * a[2].grad[j]);
+        let (x, y, z) = (&a[0].grad, &a[1].grad, &a[2].grad);
+        let grad = [
+            k.x * x[0] + k.y * y[0] + k.z * z[0],
+            k.x * x[1] + k.y * y[1] + k.z * z[1],
+            k.x * x[2] + k.y * y[2] + k.z * z[2],
+        ];
         let rem = k.x.abs() * a[0].rem + k.y.abs() * a[1].rem + k.z.abs() * a[2].rem;
         self.rounded(k.x * a[0].value + k.y * a[1].value + k.z * a[2].value, grad, rem)
     }
 
+    #[inline(always)]
     pub fn cross(&self, a: &AffineVec, b: &AffineVec) -> AffineVec {
         let term = |i: usize, j: usize| self.sub(&self.mul(&a[i], &b[j]), &self.mul(&a[j], &b[i]));
         [term(1, 2), term(2, 0), term(0, 1)]
     }
 
     /// `s a` for a model `s`.
+    #[inline(always)]
     pub fn times(&self, a: &AffineVec, s: &Affine) -> AffineVec {
-        a.map(|x| self.mul(&x, s))
+        [self.mul(&a[0], s), self.mul(&a[1], s), self.mul(&a[2], s)]
     }
 
     /// `a / |a|`; `None` where `a` may vanish on the region.
