@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// Seconds of one thread per direct-kinematics and error-pair evaluation (the grid's rate).
 const EVALUATION_S: f64 = 5.8e-8;
 /// Seconds of one thread per pixel of `certified`, at eps = 0 and per degree of eps.
-const CERTIFIED_S: (f64, f64) = (1.0e-6, 6.5e-5);
+const CERTIFIED_S: (f64, f64) = (1.0e-6, 5.5e-5);
 /// Seconds of one thread per pixel of `--compare`.
 const COMPARE_S: f64 = 5.0e-6;
 /// Value maps (f32) per slice: the alpha and beta maps and their amplifications; the

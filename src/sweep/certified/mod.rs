@@ -47,6 +47,7 @@ use closed_form::Attained;
 use enclosure::Enclosure;
 use measure::Measure;
 use pixel::Sampler;
+use region::Region;
 use search::{Bracket, Goal, ascend, search};
 use tilt::Tilt;
 use twist::Twist;
@@ -105,8 +106,9 @@ impl Certified {
     /// The branch and bound of each measure, from the whole box's enclosure `root`. The box's
     /// corners are solved first: one that proves a singularity in the box settles the status,
     /// as does a sample of the searches that does. Where the joint-space searches do not
-    /// close within [`JOINT_BUDGET`] regions (or the whole box cannot be enclosed, where they
-    /// do not start), the closed-form stage settles the pixel from what they attained.
+    /// close within [`JOINT_BUDGET`] regions (or not even an eighth of the box can be enclosed,
+    /// where they do not start), the closed-form stage settles the pixel from what they
+    /// attained.
     fn search_pixel(&self, px: &Sampler, root: Option<&Enclosure>) -> PixelMax {
         // Solved for the witness they may be; the searches and the statuses reuse them.
         px.solved_corners().for_each(drop);
@@ -115,8 +117,11 @@ impl Certified {
         }
         let mut cache = EnclosureCache::default();
         let goal = |budget: usize, floor: f64| Goal { budget, tol: self.tol, floor };
-        // Where the whole box cannot be enclosed, the closed-form stage takes the pixel whole.
-        let joint_budget = if root.is_some() { self.budget.min(JOINT_BUDGET) } else { 0 };
+        // Where not even an eighth of the box can be enclosed, the closed-form stage takes the
+        // pixel whole: the joint-space searches would not get far.
+        let eighth = Region { c: [px.eps() / 2.0; 3], r: [px.eps() / 2.0; 3] };
+        let searchable = root.is_some() || enclosure::enclose(px, &eighth).is_ok();
+        let joint_budget = if searchable { self.budget.min(JOINT_BUDGET) } else { 0 };
         let budget_after = |b: &Bracket| if b.converged { joint_budget } else { 1 };
         let a = polish(px, root, search(px, &mut cache, root, &Tilt, goal(joint_budget, f64::NEG_INFINITY)), &Tilt);
         let budget = budget_after(&a);
@@ -190,9 +195,9 @@ fn raised_to_grid(px: &Sampler, mut pixel: PixelMax) -> PixelMax {
 const GRID_FLOOR: usize = 11;
 
 /// Regions per measure the joint-space searches may spend before the closed-form stage takes
-/// over (at most `--budget`): enough for nearly every pixel whose whole box can be enclosed,
-/// where those searches prove their maxima at vertices exactly and cheaply; the closed form
-/// settles the rest, next to the singular curves, in fewer regions than they would.
+/// over (at most `--budget`): enough for nearly every pixel whose box (or an eighth of it) can
+/// be enclosed, where those searches prove their maxima at vertices exactly and cheaply; the
+/// closed form settles the rest, next to the singular curves, in fewer regions than they would.
 const JOINT_BUDGET: usize = 256;
 
 /// A measure settled by the closed-form stage, `(value, offsets, upper)` in radians, its
