@@ -27,10 +27,9 @@
 use super::affine::{Affine, AffineVec, Span};
 use super::margin::MARGIN;
 use super::pixel::{Configuration, Sampler};
-use super::region::Region;
+use super::region::{ByUpper, Region};
 use crate::sweep::nominal::SAMPLE_SINGULAR_SINE;
 use nalgebra::Vector3;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// Every leg's product kept at least this far from zero on an enclosed region: the sweep's
@@ -260,26 +259,6 @@ impl Model {
     }
 }
 
-/// A region waiting, by the bound its parent left.
-struct Pending(f64, Region);
-
-impl PartialEq for Pending {
-    fn eq(&self, o: &Self) -> bool {
-        self.0 == o.0
-    }
-}
-impl Eq for Pending {}
-impl PartialOrd for Pending {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Pending {
-    fn cmp(&self, o: &Self) -> Ordering {
-        self.0.total_cmp(&o.0)
-    }
-}
-
 /// The halves of `region` across the axes along which the model's linear part varies by at
 /// least [`WIDE`] of its largest variation along one axis (splitting the others would hardly
 /// tighten the bound), and across any other axis [`ELONGATION`] times longer than the
@@ -334,14 +313,15 @@ impl Search {
 
     /// Takes the measures of a sample at `at`.
     fn attain(&mut self, px: &Sampler, s: &super::pixel::Sample, at: [f64; 3]) {
-        if s.alpha() > self.alpha.value {
-            self.alpha = Attained { value: s.alpha(), at };
+        let (alpha, beta) = (Goal::Tilt.value(s), Goal::Twist.value(s));
+        if alpha > self.alpha.value {
+            self.alpha = Attained { value: alpha, at };
             if let Some(u) = px.n.normal_part(&s.m.d1).try_normalize(1e-9) {
                 self.toward = px.n.normal_part(&u).normalize();
             }
         }
-        if s.tau().abs() > self.beta.value {
-            self.beta = Attained { value: s.tau().abs(), at };
+        if beta > self.beta.value {
+            self.beta = Attained { value: beta, at };
         }
     }
 }
@@ -349,11 +329,11 @@ impl Search {
 /// Maximises `goal` over the box, best first, within `budget` regions: the largest bound
 /// left (radians), at most its limit, where it closes.
 fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f64> {
-    let mut open = BinaryHeap::from([Pending(f64::INFINITY, Region::whole(px.eps()))]);
+    let mut open = BinaryHeap::from([ByUpper { upper: f64::INFINITY, item: Region::whole(px.eps()) }]);
     let mut left = f64::NEG_INFINITY;
     let smallest = px.eps() * SMALLEST;
     for _ in 0..budget {
-        let Some(Pending(upper, region)) = open.pop() else { return Some(left) };
+        let Some(ByUpper { upper, item: region }) = open.pop() else { return Some(left) };
         if upper <= s.limit(goal) {
             return Some(left.max(upper));
         }
@@ -368,7 +348,7 @@ fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f
             if !region.r.iter().any(|&r| r > smallest) {
                 return None;
             }
-            open.extend(region.split().map(|child| Pending(upper, child)));
+            open.extend(region.split().map(|child| ByUpper { upper, item: child }));
             continue;
         };
         let holds_best = (0..3).all(|j| (s.alpha.at[j] - region.c[j]).abs() <= region.r[j]);
@@ -384,18 +364,22 @@ fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize) -> Option<f
             left = left.max(bound);
             continue;
         }
-        let reduced = model.reduce(&region);
-        let parts: Vec<Region> =
-            if reduced != region { vec![reduced] } else { split_wide(&region, &model.f).collect() };
         // Each part under the region's own model: most parts far from the maximum are left
         // without being modelled themselves.
-        for part in parts {
+        let limit = s.limit(goal);
+        let mut queue = |part: Region| {
             let part_bound = model.upper_on(&region, &part).min(bound);
-            if part_bound <= s.limit(goal) {
+            if part_bound <= limit {
                 left = left.max(part_bound);
             } else {
-                open.push(Pending(part_bound, part));
+                open.push(ByUpper { upper: part_bound, item: part });
             }
+        };
+        let reduced = model.reduce(&region);
+        if reduced != region {
+            queue(reduced);
+        } else {
+            split_wide(&region, &model.f).for_each(queue);
         }
     }
     None

@@ -119,8 +119,9 @@ impl Certified {
         let goal = |budget: usize, floor: f64| Goal { budget, tol: self.tol, floor };
         // Where not even an eighth of the box can be enclosed, the closed-form stage takes the
         // pixel whole: the joint-space searches would not get far.
+        // (Through the cache, where the searches find it again among the box's halves.)
         let eighth = Region { c: [px.eps() / 2.0; 3], r: [px.eps() / 2.0; 3] };
-        let searchable = root.is_some() || enclosure::enclose(px, &eighth).is_ok();
+        let searchable = root.is_some() || cache.with(px, &eighth, |_, _| ()).is_some();
         let joint_budget = if searchable { self.budget.min(JOINT_BUDGET) } else { 0 };
         let budget_after = |b: &Bracket| if b.converged { joint_budget } else { 1 };
         let a = polish(px, root, search(px, &mut cache, root, &Tilt, goal(joint_budget, f64::NEG_INFINITY)), &Tilt);

@@ -62,6 +62,31 @@ impl Region {
     }
 }
 
+/// An entry of a best-first queue (a region, or its index in a store of regions), ordered by
+/// its upper bound alone, so that a `BinaryHeap` pops the largest bound first.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ByUpper<T> {
+    pub upper: f64,
+    pub item: T,
+}
+
+impl<T> PartialEq for ByUpper<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.upper == o.upper
+    }
+}
+impl<T> Eq for ByUpper<T> {}
+impl<T> PartialOrd for ByUpper<T> {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl<T> Ord for ByUpper<T> {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.upper.total_cmp(&o.upper)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,7 +18,7 @@ use super::measure::{Analysis, Measure};
 use super::pixel::Sampler;
 use super::recycle;
 use super::refine::refine;
-use super::region::Region;
+use super::region::{ByUpper, Region};
 use crate::sweep::nominal::LeftAssemblyMode;
 use std::cell::Cell;
 use std::collections::BinaryHeap;
@@ -281,38 +281,15 @@ const ASCENT_FIRST_STEP: f64 = 1.0 / 8.0;
 const ASCENT_LAST_STEP: f64 = 1e-7;
 const ASCENT_GAIN: f64 = 1e-13;
 
-/// A region waiting in the queue: its bound and its index in [`Queue::regions`].
-struct Pending {
-    upper: f64,
-    index: u32,
-}
-
-impl PartialEq for Pending {
-    fn eq(&self, o: &Self) -> bool {
-        self.upper == o.upper
-    }
-}
-impl Eq for Pending {}
-impl PartialOrd for Pending {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Pending {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.upper.total_cmp(&o.upper)
-    }
-}
-
 /// The regions of a search waiting to be analysed, largest bound first. The heap moves only
-/// bounds and indices; the regions stay where they were stored. Both buffers are kept per
+/// bounds and indices into [`Queue::regions`]; the regions stay where they were stored. Both buffers are kept per
 /// thread from one search to the next (`recycle.rs`).
 struct Queue {
-    heap: BinaryHeap<Pending>,
+    heap: BinaryHeap<ByUpper<u32>>,
     regions: Vec<Region>,
 }
 
-type Buffers = (BinaryHeap<Pending>, Vec<Region>);
+type Buffers = (BinaryHeap<ByUpper<u32>>, Vec<Region>);
 thread_local!(static SPARE: Cell<Option<Buffers>> = const { Cell::new(None) });
 
 impl Queue {
@@ -324,16 +301,16 @@ impl Queue {
 
     fn push(&mut self, upper: f64, region: Region) {
         self.regions.push(region);
-        self.heap.push(Pending { upper, index: (self.regions.len() - 1) as u32 });
+        self.heap.push(ByUpper { upper, item: (self.regions.len() - 1) as u32 });
     }
 
     /// Puts back a region just popped, under the bound `upper`.
     fn restore(&mut self, upper: f64, index: u32) {
-        self.heap.push(Pending { upper, index });
+        self.heap.push(ByUpper { upper, item: index });
     }
 
     fn pop(&mut self) -> Option<(f64, u32, Region)> {
-        self.heap.pop().map(|o| (o.upper, o.index, self.regions[o.index as usize]))
+        self.heap.pop().map(|o| (o.upper, o.item, self.regions[o.item as usize]))
     }
 
     /// The largest bound still waiting.
