@@ -1,7 +1,7 @@
 //! The Taylor model of the kinematics at the nominal pose, second order in the joint
 //! offsets, and the measures' models built on it (see the parent module).
 
-use super::remainder::{Bounds, Projection, Projections, Residuals, SecondOrderSizes, Sizes};
+use super::remainder::{Bounds, LegClosure, Projection, Projections, Residuals, SecondOrderSizes, Sizes};
 use super::{PerAxis, Quadratic, row_sums};
 use crate::agile_eye::jacobian::a_rows;
 use crate::rotation::least_aligned_axis;
@@ -29,9 +29,46 @@ pub(super) struct Expansion {
     /// For a robot other than the Agile Eye: every DK solution whose `1 + tr(R0^T R)` is at
     /// least this is the branch (`Bounds::branch_reach`); `None` otherwise.
     pub branch_trace: Option<f64>,
+    /// For a robot other than the Agile Eye: the ball about `omega^` in which the DK has one
+    /// solution, to accept samples farther from the nominal than `branch_trace` allows.
+    pub branch_ball: Option<BranchBall>,
     /// The plane normal to `d0` in which `x` is written.
     #[cfg(test)]
     pub frame: [Vector3<f64>; 2],
+}
+
+/// The model's rotation vector `omega^ = J delta + C q(delta)` (base frame, `R R0^T =
+/// exp([omega])`) and the radius `Bounds::unique` about it within which the DK has exactly one
+/// solution at every offset of the box: the branch.
+pub(super) struct BranchBall {
+    j: [Vector3<f64>; 3],
+    c: [Vector3<f64>; 3],
+    forms: [Quadratic; 3],
+    radius: f64,
+}
+
+impl BranchBall {
+    /// Whether a DK solution at offsets `delta`, with platform axes `v` (the nominal's `v0`),
+    /// lies in the ball, so that it is the branch: its rotation vector, from
+    /// `M = R R0^T = sum_k v_k v0_k^T` as `theta s / |s|` with `s = vee(M - M^T) / 2 = sin theta
+    /// n` and `cos theta = (tr M - 1) / 2` (accurate at small angles), within the radius of
+    /// `omega^(delta)`, with room for the rounding of both (`1e-12`, against radii of order
+    /// `1 / sum_i |C_i|`, at least `1e-4`).
+    pub fn holds(&self, v0: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3], delta: &PerAxis) -> bool {
+        let s = (0..3).map(|k| v0[k].cross(&v[k])).sum::<Vector3<f64>>() / 2.0;
+        let cos = ((0..3).map(|k| v[k].dot(&v0[k])).sum::<f64>() - 1.0) / 2.0;
+        let sin = s.norm();
+        let omega = if sin > 0.0 { s * (sin.atan2(cos) / sin) } else { Vector3::zeros() };
+        let quadratic = |h: &Quadratic| {
+            let d = delta;
+            h[0] * d[0] * d[0]
+                + h[1] * d[1] * d[1]
+                + h[2] * d[2] * d[2]
+                + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
+        };
+        let model = (0..3).map(|k| self.j[k] * delta[k] + self.c[k] * quadratic(&self.forms[k])).sum::<Vector3<f64>>();
+        (omega - model).norm() + 1e-12 <= self.radius * (1.0 - MARGIN)
+    }
 }
 
 /// One leg at the nominal as the model takes it: the intermediate axis `w_i` (unit), the
@@ -228,17 +265,29 @@ impl Expansion {
         let d0 = n.d0;
         let [e1, e2] = normal_frame(&d0);
         let residuals = if refined {
-            // Leg by leg, through the Agile Eye's identities (`u_i = e_i`, `w_i . v_i = 0`).
-            if n.general.is_some() {
-                return None;
-            }
             let project = |y: &Vector3<f64>| projection(eps, &first, &second, y);
-            let legs = std::array::from_fn(|i| {
-                let [pw, pv, pu] = [n.w0[i], n.v0[i], n.uw0[i]].map(|y| project(&y));
-                let pc = pw.scaled(n.v0[i][i].abs());
-                [pw, pv, pu, pc]
-            });
-            let projections = Projections { legs, frame: [d0, e1, e2].map(|y| project(&y)) };
+            let (projected, leg_closure) = match &n.general {
+                // Through the Agile Eye's identities (`u_i = e_i`, `w_i . v_i = 0`).
+                None => (
+                    std::array::from_fn(|i| {
+                        let [pw, pv, pu] = [n.w0[i], n.v0[i], n.uw0[i]].map(|y| project(&y));
+                        let pc = pw.scaled(n.v0[i][i].abs());
+                        [pw, pv, pu, pc]
+                    }),
+                    [LegClosure::default(); 3],
+                ),
+                Some(g) => (
+                    std::array::from_fn(|i| [legs[i].w, legs[i].v, n.uw0[i], legs[i].c].map(|y| project(&y))),
+                    std::array::from_fn(|i| LegClosure {
+                        k: legs[i].k.abs(),
+                        m: legs[i].m.abs(),
+                        along: g.along[i].norm(),
+                        along_cross: legs[i].v.cross(&g.along[i]).norm(),
+                    }),
+                ),
+            };
+            let projections =
+                Projections { legs: projected, frame: [d0, e1, e2].map(|y| project(&y)), closure: leg_closure };
             Residuals::refined(eps, &sizes, &first.b, &projections, &second)
         } else {
             Residuals::crude(eps, &sizes)
@@ -259,6 +308,12 @@ impl Expansion {
             x1: std::array::from_fn(|e| h2[e] + hp1[e]),
             x2: std::array::from_fn(|e| -h1[e] + hp2[e]),
             branch_trace: n.general.as_ref().and_then(|_| bounds.branch_trace()),
+            branch_ball: n.general.as_ref().map(|_| BranchBall {
+                j: first.j,
+                c: first.cols,
+                forms,
+                radius: bounds.unique,
+            }),
             b: bounds,
             #[cfg(test)]
             frame: [e1, e2],
@@ -297,6 +352,10 @@ mod tests {
         if let (Some(_), Some(trace)) = (&n.general, model.branch_trace) {
             // Newton's solution, accepted as the branch by the model's own test.
             assert!(c.sample.m.one_plus_trace >= trace, "a sample off the model's branch at {d:?}");
+        }
+        if let Some(ball) = &model.branch_ball {
+            // And by the ball about the model's rotation, which must hold the branch.
+            assert!(ball.holds(&n.v0, &c.v, d), "a sample outside the model's ball at {d:?}");
         }
         let d1 = c.sample.m.d1;
         (c.sample.tau(), [model.frame[0].dot(&d1), model.frame[1].dot(&d1)])
@@ -393,7 +452,8 @@ mod tests {
         let robots =
             [presets::preset("orbita3d").unwrap(), presets::agile_eye().clone(), file::parse(SKEW, "skew").unwrap()];
         for robot in &robots {
-            let (mut models, mut unique, mut worst) = (0, 0, [0.0f64; 4]);
+            let (mut models, mut leg_by_leg, mut unique) = (0, 0, 0);
+            let (mut worst, mut worst_leg_by_leg) = ([0.0f64; 4], [0.0f64; 4]);
             for eps_deg in [0.01, 0.1, 1.0] {
                 for sigma in [10.0, 70.0, 130.0f64] {
                     for i in 0..raster.len() {
@@ -401,17 +461,66 @@ mod tests {
                         let r0 = robot.orientation_from_tt(TiltTorsion::new(phi, theta, sigma.to_radians()));
                         let signs = WorkingMode::HOME.signs();
                         let Ok(n) = Nominal::of_robot(robot, &r0, f64::to_radians(eps_deg), signs) else { continue };
-                        assert!(Expansion::new(&n, true).is_none(), "leg by leg only for the Agile Eye's nominal");
-                        let Some(model) = Expansion::new(&n, false) else { continue };
-                        models += 1;
-                        unique += usize::from(model.branch_trace.is_some());
-                        let w = worst_errors(&n, &model, &mut rng);
-                        worst = std::array::from_fn(|k| worst[k].max(w[k]));
+                        for refined in [false, true] {
+                            let Some(model) = Expansion::new(&n, refined) else { continue };
+                            models += 1;
+                            leg_by_leg += usize::from(refined);
+                            unique += usize::from(model.branch_trace.is_some());
+                            let w = worst_errors(&n, &model, &mut rng);
+                            let worst = if refined { &mut worst_leg_by_leg } else { &mut worst };
+                            *worst = std::array::from_fn(|k| worst[k].max(w[k]));
+                        }
                     }
                 }
             }
-            assert!(models > 300 && unique * 4 > models * 3, "{}: {models} models, {unique} unique", robot.name);
+            let counts = format!("{}: {models} models, {leg_by_leg} leg by leg, {unique} unique", robot.name);
+            assert!(models > 600 && leg_by_leg * 3 > models && unique * 4 > models * 3, "{counts}");
             assert!(worst.iter().all(|&w| w > 1e-3), "{}: {worst:?}", robot.name);
+            assert!(worst_leg_by_leg.iter().all(|&w| w > 1e-3), "{}: {worst_leg_by_leg:?}", robot.name);
         }
+    }
+
+    #[test]
+    fn the_ball_about_the_model_holds_the_branch_and_no_other_assembly_mode() {
+        // Next to the singularities, where the ball about the nominal proves nothing: at the
+        // box's vertices, of every assembly mode the DK has there, the ball must accept the
+        // one Newton's method reaches from the nominal and reject all the others.
+        use crate::robot::{dk, file, ik};
+        let robot = file::parse(SKEW, "skew").unwrap();
+        let raster = Raster { pixels: 41, theta_max: 90f64.to_radians() };
+        let (mut checked, mut rejected, mut nearest) = (0, 0, f64::INFINITY);
+        for sigma in [10.0, 70.0, 130.0f64] {
+            for i in 0..raster.len() {
+                let Some((phi, theta)) = raster.phi_theta_at(i) else { continue };
+                let r0 = robot.orientation_from_tt(TiltTorsion::new(phi, theta, sigma.to_radians()));
+                let eps = 0.1f64.to_radians();
+                let Ok(n) = Nominal::of_robot(&robot, &r0, eps, WorkingMode::HOME.signs()) else { continue };
+                let Some(model) = Expansion::new(&n, true).or_else(|| Expansion::new(&n, false)) else { continue };
+                let Some(ball) = model.branch_ball.as_ref().filter(|_| model.branch_trace.is_none()) else { continue };
+                let q0 = ik::inverse_kinematics(&robot, &r0, WorkingMode::HOME).unwrap();
+                for signs in crate::sweep::joint_box::VERTEX_SIGNS {
+                    let d: PerAxis = signs.map(|s| s * eps);
+                    let Ok(c) = Sampler::new(&n).configuration(d) else { continue };
+                    assert!(ball.holds(&n.v0, &c.v, &d), "the branch outside the ball at {d:?}");
+                    let q = std::array::from_fn(|k| q0[k] + d[k]);
+                    let mut same = 0;
+                    for mode in dk::assembly_modes(&robot, &q).unwrap() {
+                        let v = crate::agile_eye::platform_axes(&mode.rotation);
+                        let apart = (0..3).map(|k| (v[k] - c.v[k]).norm()).fold(0.0, f64::max);
+                        assert_eq!(ball.holds(&n.v0, &v, &d), apart < 1e-9, "mode {apart:e} from the branch at {d:?}");
+                        same += usize::from(apart < 1e-9);
+                        rejected += usize::from(apart >= 1e-9);
+                        if apart >= 1e-9 {
+                            nearest = nearest.min(apart / ball.radius);
+                        }
+                    }
+                    assert_eq!(same, 1, "the branch among the assembly modes at {d:?}");
+                    checked += 1;
+                }
+            }
+        }
+        // Some of the modes rejected lie within a few dozen radii of the branch (12.7 at most).
+        let counts = format!("{checked} vertices, {rejected} other modes rejected, the nearest {nearest} radii away");
+        assert!(checked > 100 && rejected > 3 * checked && nearest < 50.0, "{counts}");
     }
 }

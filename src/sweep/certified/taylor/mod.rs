@@ -27,7 +27,9 @@
 //! derivative of the model's residual, of second order. The residual is bounded from norms
 //! first; where that settles nothing, leg by leg from the model's own projections on each
 //! leg's axes, which next to singularities (where `omega^` lies along the direction `A`
-//! nearly annuls) is orders of magnitude finer.
+//! nearly annuls) is orders of magnitude finer. Another robot's samples, solved by Newton's
+//! method, are the branch where they lie in the contraction's ball: about the nominal, or
+//! about the model's `omega^` at their own offsets (`expansion.rs: BranchBall`).
 //!
 //! **The measures.** The twist `tau = 2 atan(tan(|omega|/2) / |omega| (omega . d0))` differs
 //! from `s = omega . d0` by third-order terms, and its gradient from `d0` by second-order

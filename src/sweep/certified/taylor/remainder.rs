@@ -17,6 +17,9 @@ pub(super) struct Bounds {
     /// Every DK solution within this angle of the nominal is the branch (see [`Bounds::new`]);
     /// `None` where that is not proven.
     pub branch_reach: Option<f64>,
+    /// At every offset the DK has exactly one solution within this distance of the model's
+    /// `omega^` (see [`Bounds::new`]), the branch.
+    pub unique: f64,
 }
 
 /// The sizes of the model's parts on the box, from which its remainders are bounded.
@@ -74,6 +77,19 @@ impl Projection {
 pub(super) struct Projections {
     pub legs: [[Projection; 4]; 3],
     pub frame: [Projection; 3],
+    pub closure: [LegClosure; 3],
+}
+
+/// The parts of leg `i`'s closure that vanish for the Agile Eye (`u_i . w0_i = 0`,
+/// `w0_i . v0_i = 0`), by their sizes: `k = |w0_i . v0_i|`, `m = |p_i . v0_i|` with `p_i` the
+/// part of `w0_i` normal to `u_i`, and that axis's part along `u_i`, `a_i u_i`, by
+/// `along = |a_i|` and `along_cross = |v0_i x a_i u_i|`.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct LegClosure {
+    pub k: f64,
+    pub m: f64,
+    pub along: f64,
+    pub along_cross: f64,
 }
 
 /// The second-order terms `q_i(delta)` on the box: `|q_i| <= q_sup[i]` and
@@ -144,59 +160,79 @@ impl Residuals {
         let mut res = [0.0; 3];
         let mut slope = [[0.0; 3]; 3];
         for i in 0..3 {
-            (res[i], slope[i]) = leg_residual(eps, z, b[i].abs(), &p.legs[i], q, i);
+            (res[i], slope[i]) = leg_residual(eps, z, b[i].abs(), &p.legs[i], &p.closure[i], q, i);
         }
         let (cross, cross_slope) = tilt_cross(&p.frame);
         Residuals { res, slope, cross, cross_slope }
     }
 }
 
-/// The residual of leg `i` and its slopes, with `bi = |b_i|` and its projections `pw`, `pv`,
-/// `pu`, `pc` on `w0_i`, `v0_i`, `uw0_i`, `c_i`.
+/// The residual of leg `i` and its slopes, with `bi = |b_i|`, its projections `pw`, `pv`,
+/// `pu`, `pc` on `w0_i`, `v0_i`, `uw0_i`, `c_i`, and the parts `l` of its closure that the
+/// Agile Eye's lacks. With `w_i(delta) = w0_i + sin delta uw0_i + (cos delta - 1) p_i` and
+/// `E = exp([omega^])`, the residual is, term by term:
+/// - `[(w0 . omega2)(v0 . omega^) + (w0 . omega1)(v0 . omega2) - k (|omega^|^2 - |omega1|^2)] / 2`
+///   (the second order at `omega^` less the model's), and `delta (c . omega2)`;
+/// - `w0 . (E - I - [omega] - [omega]^2 / 2) v0`, whose third and fourth orders are
+///   `|omega|^2 (A . omega) / 6` and `-|omega|^2 [(w0 . omega)(v0 . omega) - k |omega|^2] / 24`;
+/// - `delta uw0 . (E - I - [omega]) v0` and `(sin delta - delta) uw0 . E v0`;
+/// - `(cos delta - 1) p . (E - I) v0`, with `p . omega x v0 = -A . omega - omega . (v0 x a u)`
+///   and `|p . omega| <= |w0 . omega| + |a| |omega|`, and `(cos delta - 1 + delta^2 / 2) m`;
+/// - the nominal's rounded closure.
 fn leg_residual(
     eps: f64,
     z: &Sizes,
     bi: f64,
     [pw, pv, pu, pc]: &[Projection; 4],
+    l: &LegClosure,
     q: &SecondOrderSizes,
     i: usize,
 ) -> (f64, PerAxis) {
-    let w = z.omega1 + z.omega2;
+    let (w1, w2, d2) = (z.omega1, z.omega2, z.d_omega2);
+    let w = w1 + w2;
     let (e2, e3, ww, www) = (eps * eps, eps * eps * eps, w * w, w * w * w);
     let ((wh, dwh), (vh, dvh), (uh, duh)) = (pw.hat(), pv.hat(), pu.hat());
     let aw = bi * eps + q.q_sup[i];
-    // |uw0 . (E v0 - v0 - omega x v0)| and |w0 . (E v0 - v0)|.
+    // |uw0 . (E v0 - v0 - omega x v0)| and |p . (E v0 - v0)|.
     let inner = 0.5 * (uh * vh + bi * ww) + EXP3 * www;
-    let wx = aw + 0.5 * wh * vh + EXP3 * www;
+    let ph = wh + l.along * w;
+    let wx = aw + l.along_cross * w + 0.5 * ph * vh + 0.5 * l.m * ww + EXP3 * www;
     let res = 0.5 * (pw.second * vh + pw.first * pv.second)
+        + 0.5 * l.k * w2 * (w + w1)
         + eps * pc.second
         + ww * aw / 6.0
         + ww * wh * vh / 24.0
+        + l.k * ww * ww / 24.0
         + EXP5 * ww * www
         + eps * inner
         + 0.5 * e2 * wx
         + e3 / 6.0 * (bi + w)
+        + e2 * e2 / 24.0 * l.m
         + z.closure * (1.0 + e2 + ww);
     let slope = std::array::from_fn(|j| {
         let ind = if i == j { 1.0 } else { 0.0 };
         let h = z.slope[j];
         let daw = bi * ind + q.dq_sup[i][j];
         let d_inner = 0.5 * (duh[j] * vh + uh * dvh[j] + 2.0 * bi * w * h) + EXP2 * ww * h;
-        let d_wx = daw + 0.5 * (dwh[j] * vh + wh * dvh[j]) + EXP2 * ww * h;
+        let d_ph = dwh[j] + l.along * h;
+        let d_wx = daw + l.along_cross * h + 0.5 * (d_ph * vh + ph * dvh[j]) + l.m * w * h + EXP2 * ww * h;
         0.5 * (pw.second_slope[j] * vh
             + pw.second * dvh[j]
             + pw.first_slope[j] * pv.second
             + pw.first * pv.second_slope[j])
+            + l.k * (w2 * h + w1 * d2)
             + ind * pc.second
             + eps * pc.second_slope[j]
             + (2.0 * w * h * aw + ww * daw) / 6.0
             + (2.0 * w * h * wh * vh + ww * (dwh[j] * vh + wh * dvh[j])) / 24.0
+            + l.k * www * h / 6.0
             + EXP4 * ww * ww * h
             + ind * inner
             + eps * d_inner
             + ind * eps * wx
             + 0.5 * e2 * d_wx
             + ind * 0.5 * e2 * (bi + w)
+            + ind * e3 / 6.0 * l.m
             + EXP / 6.0 * e3 * h
             + eps * z.closure
     });
@@ -298,6 +334,7 @@ impl Bounds {
         let branch_reach = (reach >= wb && kappa_at(unique) < 1.0).then_some(reach * (1.0 - MARGIN));
         Some(Bounds {
             branch_reach,
+            unique,
             tau: rho + TWIST_CUBIC * wb * wb * wb,
             tau_slope: std::array::from_fn(|j| rho_slope[j] + TWIST_GRADIENT * wb * wb * (z.slope[j] + rho_slope[j])),
             x: ROTATION_LIPSCHITZ * rho + EXP3 * w * w * w + r.cross,

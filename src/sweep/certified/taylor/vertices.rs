@@ -15,13 +15,18 @@ const MAX_ARC_SINE: f64 = 0.5;
 
 /// The sample at `at`, where it is proven on the branch: the Agile Eye's sign-matched closed
 /// form is; another robot's Newton solution is where it lies near enough to the nominal for
-/// the model's uniqueness ball (`Expansion::branch_trace`).
+/// the model's uniqueness ball (`Expansion::branch_trace`), or else within the ball about the
+/// model's own rotation at `at` (`Expansion::branch_ball`, one more solve for the axes).
 fn branch_sample(px: &Sampler, model: &Expansion, at: [f64; 3]) -> Option<Sample> {
     let s = px.sample(at).ok()?;
     match (&px.n.general, model.branch_trace) {
         (None, _) => Some(s),
         (Some(_), Some(trace)) if s.m.one_plus_trace >= trace => Some(s),
-        _ => None,
+        (Some(_), _) => {
+            let ball = model.branch_ball.as_ref()?;
+            let c = px.configuration(at).ok()?;
+            ball.holds(&px.n.v0, &c.v, &at).then_some(s)
+        }
     }
 }
 
