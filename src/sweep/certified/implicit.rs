@@ -8,15 +8,18 @@
 //! `c`, write `R = exp([delta]x) R_c` and `G_i(delta, q) = (R v_i') . w_i(q) - cos alpha2_i`
 //! (the closure, `q` the joint offsets). With `J0 = dG/ddelta (0, c)` (rows
 //! `(v_i x w_i)^T`) and any matrix `Y`, `T(delta) = delta - Y G(delta, q)` has, on the ball
-//! `|delta| <= rho`, `|dT/ddelta| <= e + j + p rho` and `|T(0)| <= y |G(0, c)| + j`, where
+//! `|delta| <= rho`, `|dT/ddelta| <= e + j + p rho` and `|T(0)| <= y |G(0, c)| + s`, where
 //! `e >= |I - Y J0|_2`, `y >= |Y|_2` (the smaller of the Frobenius norm and
 //! `sqrt(|M|_1 |M|_inf)`), and `j`, `p rho` bound `Y` times the rows' changes: row `i` of
 //! `dG/ddelta` moves by at most `|q_i - c_i|` with the joint and `rho + rho / 2 + rho^2 / 6
 //! <= 1.55 rho` with the rotation (unit vectors turned by those angles, the derivative of
-//! `exp` within `rho / 2 + rho^2 / 6` of the identity), and `|dG_i/dq_i| <= 1`; so, with
+//! `exp` within `rho / 2 + rho^2 / 6` of the identity); so, with
 //! `|Y M| <= sum_i |Y e_i| |M_i|` for the rows `M_i` of a matrix `M`,
-//! `j = min(y |r|, sum_i |Y e_i| r_i)` and `p = 1.55 min(sqrt3 y, sum_i |Y e_i|)`.
-//! Where `y |G(0, c)| + j + (e + j + p rho) rho <= rho`, `T` maps the ball into itself and
+//! `j = min(y |r|, sum_i |Y e_i| r_i)` and `p = 1.55 min(sqrt3 y, sum_i |Y e_i|)`. And `s`
+//! bounds `Y (G(0, q) - G(0, c))` the same way from `|G_i(0, q) - G_i(0, c)| <=
+//! min(r_i |b_i| + r_i^2 |m_i| / 2, r_i)` (`b_i = (u_i x w_i) . R_c v_i'`, `m_i` the same
+//! with `w_i`'s part normal to `u_i`; `b_i` is small next to a leg's serial singularity).
+//! Where `y |G(0, c)| + s + (e + j + p rho) rho <= rho`, `T` maps the ball into itself and
 //! contracts it: for every `q` of the region the closure has exactly one solution in the ball,
 //! continuous in `q`. It is the branch: it is at `c` (where `R_c` is the branch), and the set
 //! where the two agree is open and closed in the region. A region's `R_c` is the branch when it
@@ -107,11 +110,21 @@ pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Ro
     // bounded through `y` and the rows' norms, or through the columns of `Y`:
     // `|Y M| <= sum_i |Y e_i| |M_i|` for the rows `M_i` of `M`.
     let columns: [f64; 3] = std::array::from_fn(|i| y_matrix.column(i).norm() * (1.0 + MARGIN));
-    let joints = (y * region.norm_r()).min((0..3).map(|i| columns[i] * region.r[i]).sum::<f64>());
+    let through_y = |m: [f64; 3]| (y * Vector3::from(m).norm()).min((0..3).map(|i| columns[i] * m[i]).sum::<f64>());
+    let joints = through_y(region.r);
+    // The closure's change at the center's rotation: with x_i = R_c v_i', the joint turns
+    // `w_i` by `(cos d - 1) p_i + sin d (u_i x w_i)`, so `|G_i(0, q) - G_i(0, c)| <=
+    // r_i |b_i| + r_i^2 |m_i| / 2` with `b_i = (u_i x w_i) . x_i`, `m_i = p_i . x_i` at `c`.
+    let moved = std::array::from_fn(|i| {
+        let (x, p) = (center * g.closure.v_platform[i], w[i] - g.along[i]);
+        let r = region.r[i];
+        ((r * g.u[i].cross(&w[i]).dot(&x).abs() + 0.5 * r * r * p.dot(&x).abs()) * (1.0 + MARGIN)).min(r)
+    });
+    let start = through_y(moved);
     let per_rho = 1.55 * (y * 3f64.sqrt()).min(columns.iter().sum::<f64>());
-    // (e + joints + per_rho rho) rho + y |g| + joints <= rho: the smallest rho of
+    // (e + joints + per_rho rho) rho + y |g| + start <= rho: the smallest rho of
     // per_rho rho^2 - (1 - e - joints) rho + c <= 0.
-    let (a, b, c) = (per_rho, 1.0 - e - joints, (y * residual.norm() + joints) * (1.0 + MARGIN));
+    let (a, b, c) = (per_rho, 1.0 - e - joints, (y * residual.norm() + start) * (1.0 + MARGIN));
     let disc = b * b - 4.0 * a * c;
     if !(b > 0.0 && disc > 0.0) {
         return None;
