@@ -873,7 +873,18 @@ mod certified {
                     (0..100).map(|_| std::array::from_fn(|_| rng.random_range(-eps..=eps))).collect();
                 for d in grid.chain(random) {
                     let r = dk::newton(&robot, &[q0[0] + d[0], q0[1] + d[1], q0[2] + d[2]], &r0).unwrap();
-                    assert!(rotacc::robot::angle_between(&(r * Vector3::x()), &(r0 * Vector3::x())) < 0.1);
+                    // Newton's solution from the nominal, checked against the branch followed in
+                    // 64 steps from it where it lands far (next to the singularities, where the
+                    // certified method now settles pixels of large gain).
+                    if rotacc::robot::angle_between(&(r * Vector3::x()), &(r0 * Vector3::x())) >= 0.1 {
+                        let mut branch = r0;
+                        for k in 1..=64 {
+                            let q = std::array::from_fn(|j| q0[j] + d[j] * k as f64 / 64.0);
+                            branch = dk::newton(&robot, &q, &branch).unwrap();
+                        }
+                        let apart = rotacc::robot::angle_between(&(r * Vector3::x()), &(branch * Vector3::x()));
+                        assert!(apart < 1e-9, "{}: Newton's solution {apart} off the branch", robot.name);
+                    }
                     let pair = axis.error_pair(&r0, &r);
                     assert!(
                         pair.alpha <= alpha_up * (1.0 + 1e-12),

@@ -35,6 +35,7 @@
 use super::affine::{Affine, AffineVec, Span};
 use super::closed_form::{Attained, Goal, Search, any_normal};
 use super::margin::MARGIN;
+use super::oriented::{Center, OrientedBox};
 use super::pixel::{Sample, Sampler};
 use super::quadratic;
 use super::region::{ByUpper, Region};
@@ -65,6 +66,9 @@ pub(super) struct Ball {
     /// `Y` and the contraction's factor `e + j + p rho` (see the module).
     y_matrix: Matrix3<f64>,
     kappa: f64,
+    /// Where the contraction holds on a box oriented by `J0`'s singular vectors instead of
+    /// on the ball (`oriented.rs`): `rho` is then the box's radius, and the box decides.
+    oriented: Option<OrientedBox>,
 }
 
 /// The closure's solution at `w` from `start` (the center of a ball holding the point, `y`
@@ -126,14 +130,25 @@ pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Ro
     // per_rho rho^2 - (1 - e - joints) rho + c <= 0.
     let (a, b, c) = (per_rho, 1.0 - e - joints, (y * residual.norm() + start) * (1.0 + MARGIN));
     let disc = b * b - 4.0 * a * c;
-    if !(b > 0.0 && disc > 0.0) {
-        return None;
-    }
     let rho = (b - disc.sqrt()) / (2.0 * a) * (1.0 + 1e-6) + 1e-300;
-    if !(rho <= RHO_MAX) || !(a * rho * rho - b * rho + c <= 0.0) {
-        return None;
+    if b > 0.0 && disc > 0.0 && rho <= RHO_MAX && a * rho * rho - b * rho + c <= 0.0 {
+        let kappa = e + joints + per_rho * rho;
+        return Some(Ball { region: *region, center, rho, y_matrix, kappa, oriented: None });
     }
-    Some(Ball { region: *region, center, rho, y_matrix, kappa: e + joints + per_rho * rho })
+    let at_center = Center {
+        x: std::array::from_fn(|i| center * g.closure.v_platform[i]),
+        w: &w,
+        p: std::array::from_fn(|i| w[i] - g.along[i]),
+        uw: std::array::from_fn(|i| g.u[i].cross(&w[i])),
+        residual,
+        j0,
+        y: y_matrix,
+        moved,
+        r: region.r,
+    };
+    let oriented = OrientedBox::enclose(&at_center)?;
+    let rho = oriented.radius();
+    Some(Ball { region: *region, center, rho, y_matrix: oriented.p, kappa: 0.0, oriented: Some(oriented) })
 }
 
 /// First-order models on the ball's region of the vectors `R x` for the platform-frame vectors
@@ -153,8 +168,15 @@ fn models<const N: usize>(
         let along = span.constant(g.along[i].dot(&(ball.center * g.closure.v_platform[i])) - g.closure.cos_alpha2[i]);
         span.add(&span.dot_const(&(ball.center * g.closure.v_platform[i]), &w), &along)
     });
-    let e = ball.kappa * ball.rho * (1.0 + MARGIN);
+    // The model's error per component: the ball's `kappa rho`, or the box's `V (K rho)`.
+    let errors: [f64; 3] = match &ball.oriented {
+        None => [ball.kappa * ball.rho * (1.0 + MARGIN); 3],
+        Some(b) => std::array::from_fn(|j| {
+            ((0..3).map(|k| b.v[(j, k)].abs() * b.err[k]).sum::<f64>() + b.p_rounding[j]) * (1.0 + MARGIN)
+        }),
+    };
     let delta: AffineVec = std::array::from_fn(|k| {
+        let e = errors[k];
         let y = ball.y_matrix.row(k);
         let terms: [Affine; 3] = std::array::from_fn(|i| span.scale(&residual[i], -y[i]));
         let d = span.add(&span.add(&terms[0], &terms[1]), &terms[2]);
@@ -204,7 +226,10 @@ impl Ball {
     /// accepted only inside the ball (where the solution is unique, so the branch's).
     pub(super) fn branch_at(&self, px: &Sampler, g: &GeneralLegs, offsets: &[f64; 3]) -> Option<Rotation3<f64>> {
         let w = px.axes(offsets);
-        newton(px, g, &w, &self.center, &self.y_matrix).filter(|r| angle(&self.center, r) <= self.rho * (1.0 - MARGIN))
+        newton(px, g, &w, &self.center, &self.y_matrix).filter(|r| match &self.oriented {
+            None => angle(&self.center, r) <= self.rho * (1.0 - MARGIN),
+            Some(b) => b.holds(&self.center, r),
+        })
     }
 }
 
@@ -419,4 +444,66 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
     let status = if a.is_some() && b.is_some() { Status::Certified } else { Status::Unresolved };
     let upper = |u: Option<f64>| u.unwrap_or(f64::INFINITY);
     Some(px.result((alpha.value, alpha.at, upper(a)), (beta.value, beta.at, upper(b)), status))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::robot::file;
+    use crate::sweep::nominal::Nominal;
+    use crate::tilt_torsion::TiltTorsion;
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
+    /// The Agile Eye's geometry as a robot file: the general path, whose branch next to the
+    /// serial singularities `v_i = -u_i` of the slice sigma = 120 deg has gains in the hundreds.
+    const AGILE_EYE_SYMMETRIC: &str = "name = \"agile-eye-symmetric\"\nsigma0_deg = 60\n[symmetric]\n\
+        alpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 54.735610317245346\n\
+        platform_cone_deg = 54.735610317245346\nplatform_offset_deg = 120\n";
+
+    #[test]
+    fn the_oriented_box_holds_the_branch_and_bounds_its_models_error() {
+        // Where the ball fails and the box holds, at offsets of the region: the branch
+        // (followed from the center in 32 Newton steps) lies in the box, and its distance from
+        // the model's first step `-P G(0, q)` stays within the box's errors, coordinate by
+        // coordinate, which are not vacuous.
+        let robot = file::parse(AGILE_EYE_SYMMETRIC, "aes").unwrap();
+        let mut rng = StdRng::seed_from_u64(5);
+        let (mut boxes, mut worst) = (0, [0.0f64; 3]);
+        for k in 0..400 {
+            let (phi, theta) = (rng.random_range(-180.0..180.0f64), rng.random_range(70.0..86.0f64));
+            let tt = TiltTorsion::new(phi.to_radians(), theta.to_radians(), 120f64.to_radians());
+            let r0 = robot.orientation_from_tt(tt);
+            let eps = [0.01f64, 0.1][k % 2].to_radians();
+            let Ok(n) = Nominal::of_robot(&robot, &r0, eps, WorkingMode::HOME.signs()) else { continue };
+            let (px, g) = (Sampler::new(&n), n.general.as_ref().unwrap());
+            let region = Region { c: [0.0; 3], r: [eps / [1.0, 2.0, 4.0][k % 3]; 3] };
+            let Some(ball) = enclose(&px, g, &region, g.r0) else { continue };
+            let Some(b) = ball.oriented else { continue };
+            boxes += 1;
+            for _ in 0..12 {
+                let q: [f64; 3] = std::array::from_fn(|j| region.c[j] + region.r[j] * rng.random_range(-1.0..=1.0));
+                let mut branch = ball.center;
+                for step in 1..=32 {
+                    let at = std::array::from_fn(|j| region.c[j] + (q[j] - region.c[j]) * step as f64 / 32.0);
+                    branch = g.closure.solve(&px.axes(&at), &branch, None, 40, 1e-15).unwrap();
+                }
+                assert!(b.holds(&ball.center, &branch), "the branch outside the box at {q:?}");
+                let delta = crate::rotation::rotation_vector(&(branch * ball.center.inverse()));
+                let first = -(b.p * g.closure.at(&ball.center, &px.axes(&q)).0);
+                let off = b.v.transpose() * (delta - first);
+                for j in 0..3 {
+                    assert!(
+                        off[j].abs() <= b.err[j] * (1.0 + 1e-9) + 1e-15,
+                        "coordinate {j}: {off:?} against {:?}",
+                        b.err
+                    );
+                    worst[j] = worst[j].max(off[j].abs() / b.err[j]);
+                }
+            }
+        }
+        // 102 boxes; the worst errors are 0.097, 0.071 and 0.019 of their bounds.
+        assert!(boxes > 40, "only {boxes} oriented boxes");
+        assert!(worst.iter().all(|&w| w > 5e-3), "{worst:?}");
+    }
 }

@@ -29,6 +29,7 @@ mod implicit;
 mod margin;
 mod measure;
 mod model;
+mod oriented;
 mod pixel;
 mod quadratic;
 mod recycle;
