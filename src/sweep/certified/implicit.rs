@@ -233,7 +233,9 @@ impl Ball {
     }
 }
 
-/// The first step of a [`Path`], as a share of its segment.
+/// The first step of a [`Path`], as a share of its segment, and the largest it doubles back
+/// to; [`follow`]'s paths, short segments inside a region that could not be enclosed, try
+/// the whole segment first.
 const FIRST_STEP: f64 = 0.125;
 /// Steps shorter than this share of the segment end a [`Path`].
 const SHORTEST_STEP: f64 = 1.0 / 4096.0;
@@ -243,7 +245,7 @@ const SHORTEST_STEP: f64 = 1.0 / 4096.0;
 /// reached that covers the segment up to the next one, so that Newton's solution there,
 /// accepted only inside the ball, is the branch (the closure has one solution in the ball,
 /// continuous over the region, and the set where it is the branch is open and closed). Steps
-/// halve where a region cannot be enclosed and double (up to [`FIRST_STEP`]) where it can.
+/// halve where a region cannot be enclosed and double (up to the first step) where it can.
 ///
 /// Yields each point reached, as `(t, offsets, branch, ball)`: the share of the segment, the
 /// offsets, the branch there and the ball of the region that reached it (which holds the
@@ -257,10 +259,12 @@ pub(super) struct Path<'a> {
     t: f64,
     branch: Rotation3<f64>,
     step: f64,
+    first: f64,
 }
 
 impl<'a> Path<'a> {
-    /// The path from `from`, where the branch is `branch`, to `to`.
+    /// The path from `from`, where the branch is `branch`, to `to`, in steps of at most
+    /// [`FIRST_STEP`].
     pub(super) fn new(
         px: &'a Sampler<'a>,
         g: &'a GeneralLegs,
@@ -268,7 +272,19 @@ impl<'a> Path<'a> {
         branch: Rotation3<f64>,
         to: [f64; 3],
     ) -> Self {
-        Path { px, g, from, d: std::array::from_fn(|j| to[j] - from[j]), t: 0.0, branch, step: FIRST_STEP }
+        Self::stepping(px, g, from, branch, to, FIRST_STEP)
+    }
+
+    /// The path in steps of at most `first` of the segment.
+    fn stepping(
+        px: &'a Sampler<'a>,
+        g: &'a GeneralLegs,
+        from: [f64; 3],
+        branch: Rotation3<f64>,
+        to: [f64; 3],
+        first: f64,
+    ) -> Self {
+        Path { px, g, from, d: std::array::from_fn(|j| to[j] - from[j]), t: 0.0, branch, step: first, first }
     }
 
     fn at(&self, t: f64) -> [f64; 3] {
@@ -295,7 +311,7 @@ impl Iterator for Path<'_> {
                 }
                 continue;
             };
-            (self.t, self.branch, self.step) = (next, branch, (self.step * 2.0).min(FIRST_STEP));
+            (self.t, self.branch, self.step) = (next, branch, (self.step * 2.0).min(self.first));
             return Some((next, there, branch, ball));
         }
         None
@@ -304,7 +320,7 @@ impl Iterator for Path<'_> {
 
 /// The branch at `to` and a ball holding `to`, followed from the center of `ball` ([`Path`]).
 fn follow(px: &Sampler, g: &GeneralLegs, ball: &Ball, to: [f64; 3]) -> Option<(Rotation3<f64>, Ball)> {
-    let (t, _, branch, reached) = Path::new(px, g, ball.region.c, ball.center, to).last()?;
+    let (t, _, branch, reached) = Path::stepping(px, g, ball.region.c, ball.center, to, 1.0).last()?;
     (t == 1.0).then_some((branch, reached))
 }
 
