@@ -377,9 +377,8 @@ fn maximize(px: &Sampler, g: &GeneralLegs, root: &Ball, goal: Goal, s: &mut Sear
             }
             continue;
         };
-        if let Some(here) = sample(px, g, &ball, region.c) {
-            s.attain(px, &here, region.c);
-        }
+        // The center's branch, as solved to rounding.
+        s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(&center))), region.c);
         // The goals are modelled to second order; these first-order models enter with no
         // Hessian.
         let span = quadratic::Span::new(region.r);
@@ -442,7 +441,8 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
     let root = (0..=ROOT_HALVINGS)
         .map(|k| Region { c: [0.0; 3], r: [px.eps() * 2f64.powi(-k); 3] })
         .find_map(|region| enclose(px, g, &region, g.r0))?;
-    let nominal = sample(px, g, &root, [0.0; 3])?;
+    // The root's center is the nominal, where the branch is `R0`.
+    let nominal = Sample::new([0.0; 3], px.n.measures(&px.n.v0));
     let zero = Attained { value: 0.0, at: [0.0; 3] };
     let toward = px.n.normal_part(&nominal.m.d1).try_normalize(1e-9).unwrap_or_else(|| any_normal(&px.n.d0));
     let mut s = Search::new(zero, zero, tol, toward);
