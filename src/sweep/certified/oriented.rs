@@ -14,8 +14,10 @@
 //! `|delta| <= theta = |rho|`,
 //!
 //! ```text
-//! K_km = |I - Yv J0 V|_km + sum_i |Yv_ki| (s_im + 1.5 theta r_i + 1.3 theta^2)
-//!        + sum_n rho_n |Yv L_n V|_km
+//! K_km = |I - Yv J0 V|_km + sum_i |Yv_ki| (s_im + e_i) + sum_n rho_n |Yv L_n V|_km
+//!        + rho_3^2 |Yv Q3 V|_km,
+//! e_i  = r_i theta (1.5 + 0.68 theta) + 7/3 rho_3 |b| + 7/6 |b|^2 + 0.75 theta^3,
+//!        |b| = (rho_1^2 + rho_2^2)^(1/2)
 //! ```
 //!
 //! Row `i` of `dG/ddelta` is `(y_i x w_i(q))^T J_l(delta)`, `y_i = exp([delta]x) x_i`,
@@ -26,10 +28,18 @@
 //! - linearly in `delta`, by `sum_n z_n L_n` with row `i` of `L_n`
 //!   `((V_n x x_i) x w_i)^T + (a_i x V_n)^T / 2` (`a_i = x_i x w_i`, from `J_l = I + [delta]x / 2
 //!   + ...`), kept exactly;
-//! - and by the rest, at most `1.5 theta r_i + 1.3 theta^2` for `theta <= 0.3`: with
-//!   `|y_i - x_i - delta x x_i| <= theta^2 / 2`, `|J_l| <= 1`, `|J_l - I| <= theta / 2 +
-//!   theta^2 / 6` and `|J_l - I - [delta]x / 2| <= 0.18 theta^2`, it is
-//!   `theta r_i + theta^2 / 2 + r_i theta / 2 + 0.18 theta^2 + theta (theta / 2 + theta^2 / 6)`.
+//! - at second order in `delta`, by `Q_i(delta) = ((delta x (delta x x_i)) x w_i)^T / 2 +
+//!   ((delta x x_i) x w_i)^T [delta]x / 2 + a_i^T [delta]x^2 / 6` (from `y_i`'s and `J_l`'s
+//!   series); with `delta = z_3 V_3 + b`, its part `z_3^2 Q_i(V_3)` along the last axis is kept
+//!   exactly (`Q3`, rows `Q_i(V_3)`), the others bounded by `7/3 rho_3 |b| + 7/6 |b|^2` (each of
+//!   the three terms has a bilinear form of norm at most `1/2`, `1/2`, `1/6`);
+//! - and by the rest, at most `r_i theta (1.5 + 0.68 theta) + 0.75 theta^3` for
+//!   `theta <= 0.3`: the joint's part `dw_i` turned by the platform (`theta`, `theta^2 / 2`,
+//!   `theta / 2` and `0.18 theta^2` times `r_i`, from `|y_i - x_i - delta x x_i| <=
+//!   theta^2 / 2`, `|J_l| <= 1` and `|J_l - I - [delta]x / 2| <= 0.18 theta^2`), and the third
+//!   order (`0.168 + 0.275 + 0.18 + 0.045` times `theta^3`, from the series of `y_i` beyond its
+//!   second term, `|J_l - I| <= theta / 2 + theta^2 / 6`, and `J_l`'s series beyond
+//!   `[delta]x^2 / 6`).
 //!
 //! And `|T(0)_k| <= t_k = |(Yv G(0, c))_k| + sum_i |Yv_ki| g_i`, with `g_i` the bound of
 //! `|G_i(0, q) - G_i(0, c)|` of `implicit.rs`. Where `t + K rho <= rho` componentwise, `T` maps
@@ -43,7 +53,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Iterations of the half-widths before the box is given up.
 const ITERATIONS: usize = 12;
-/// The largest `|rho|` (radians) the rest's bound `1.5 theta r_i + 1.3 theta^2` holds for.
+/// The largest `|rho|` (radians) the rest's bound holds for.
 const THETA_MAX: f64 = 0.3;
 
 /// The box where the contraction holds, in the frame of the columns of `v`.
@@ -115,6 +125,17 @@ impl OrientedBox {
             let m = (yv * l * v).abs();
             Matrix3::from_fn(|k, j| m[(k, j)] + slack[k])
         });
+        // |Yv Q3 V|: the rows' change of second order along the last axis, kept exactly.
+        let last = v.column(2).into_owned();
+        let second = Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
+            let turned = last.cross(&c.x[i]);
+            (0.5 * last.cross(&turned).cross(&c.w[i])
+                + 0.5 * turned.cross(&c.w[i]).cross(&last)
+                + a[i].cross(&last).cross(&last) / 6.0)
+                .transpose()
+        }));
+        let second = (yv * second * v).abs();
+        let second = Matrix3::from_fn(|k, j| second[(k, j)] + slack[k]);
         let start: [f64; 3] = std::array::from_fn(|k| {
             let gk = (0..3).map(|i| abs_yv[(k, i)] * c.moved[i]).sum::<f64>();
             ((yv.row(k) * c.residual)[0].abs() + gk) * (1.0 + MARGIN) + 1e-300
@@ -124,12 +145,19 @@ impl OrientedBox {
             if !(theta <= THETA_MAX) {
                 return None;
             }
-            let rest: [f64; 3] = std::array::from_fn(|i| 1.5 * theta * c.r[i] + 1.3 * theta * theta);
+            let across = rho[0].hypot(rho[1]) * (1.0 + 1e-12);
+            let rest: [f64; 3] = std::array::from_fn(|i| {
+                c.r[i] * theta * (1.5 + 0.68 * theta)
+                    + 7.0 / 3.0 * rho[2] * across
+                    + 7.0 / 6.0 * across * across
+                    + 0.75 * theta * theta * theta
+            });
             let k = fixed
                 + Matrix3::from_fn(|k, _| (0..3).map(|i| abs_yv[(k, i)] * rest[i]).sum::<f64>())
                 + linear[0] * rho[0]
                 + linear[1] * rho[1]
-                + linear[2] * rho[2];
+                + linear[2] * rho[2]
+                + second * (rho[2] * rho[2]);
             let k_rho = k * Vector3::from(*rho);
             Some(std::array::from_fn(|j| k_rho[j] * (1.0 + MARGIN)))
         };
