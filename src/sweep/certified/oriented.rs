@@ -15,8 +15,9 @@
 //!
 //! ```text
 //! K_km = |I - Yv J0 V|_km + sum_i |Yv_ki| (s_im + e_i) + sum_n rho_n |Yv L_n V|_km
-//!        + rho_3^2 |Yv Q3 V|_km,
-//! e_i  = r_i theta (1.5 + 0.68 theta) + 7/3 rho_3 |b| + 7/6 |b|^2 + 0.75 theta^3,
+//!        + rho_3^2 |Yv Q3 V|_km + rho_3^3 |Yv C3 V|_km,
+//! e_i  = r_i theta (1.5 + 0.68 theta) + 7/6 (2 rho_3 |b| + |b|^2)
+//!        + 0.625 (3 rho_3^2 |b| + 3 rho_3 |b|^2 + |b|^3) + 0.35 theta^4,
 //!        |b| = (rho_1^2 + rho_2^2)^(1/2)
 //! ```
 //!
@@ -28,18 +29,19 @@
 //! - linearly in `delta`, by `sum_n z_n L_n` with row `i` of `L_n`
 //!   `((V_n x x_i) x w_i)^T + (a_i x V_n)^T / 2` (`a_i = x_i x w_i`, from `J_l = I + [delta]x / 2
 //!   + ...`), kept exactly;
-//! - at second order in `delta`, by `Q_i(delta) = ((delta x (delta x x_i)) x w_i)^T / 2 +
-//!   ((delta x x_i) x w_i)^T [delta]x / 2 + a_i^T [delta]x^2 / 6` (from `y_i`'s and `J_l`'s
-//!   series); with `delta = z_3 V_3 + b`, its part `z_3^2 Q_i(V_3)` along the last axis is kept
-//!   exactly (`Q3`, rows `Q_i(V_3)`), the others bounded by `7/3 rho_3 |b| + 7/6 |b|^2` (each of
-//!   the three terms has a bilinear form of norm at most `1/2`, `1/2`, `1/6`);
-//! - and by the rest, at most `r_i theta (1.5 + 0.68 theta) + 0.75 theta^3` for
-//!   `theta <= 0.3`: the joint's part `dw_i` turned by the platform (`theta`, `theta^2 / 2`,
-//!   `theta / 2` and `0.18 theta^2` times `r_i`, from `|y_i - x_i - delta x x_i| <=
-//!   theta^2 / 2`, `|J_l| <= 1` and `|J_l - I - [delta]x / 2| <= 0.18 theta^2`), and the third
-//!   order (`0.168 + 0.275 + 0.18 + 0.045` times `theta^3`, from the series of `y_i` beyond its
-//!   second term, `|J_l - I| <= theta / 2 + theta^2 / 6`, and `J_l`'s series beyond
-//!   `[delta]x^2 / 6`).
+//! - at orders 2 and 3 in `delta`, by the terms of `y_i = sum_j [delta]x^j x_i / j!` and
+//!   `J_l = sum_k [delta]x^k / (k + 1)!` of those total degrees, the forms `Q_i` and `C_i`; with
+//!   `delta = z_3 V_3 + b`, their parts `z_3^2 Q_i(V_3)` and `z_3^3 C_i(V_3)` along the last
+//!   axis are kept exactly (matrices `Q3`, `C3` of rows `Q_i(V_3) = ((V_3 x (V_3 x x_i)) x
+//!   w_i)^T / 2 + ((V_3 x x_i) x w_i)^T [V_3]x / 2 + a_i^T [V_3]x^2 / 6` and `C_i(V_3) =
+//!   ((V_3 x (V_3 x (V_3 x x_i))) x w_i)^T / 6 + ((V_3 x (V_3 x x_i)) x w_i)^T [V_3]x / 4 +
+//!   ((V_3 x x_i) x w_i)^T [V_3]x^2 / 6 + a_i^T [V_3]x^3 / 24`), the others bounded through the
+//!   forms' norms, `sum_{j+k=n} 1 / (j! (k + 1)!)`, `7/6` and `0.625`:
+//!   `7/6 (2 rho_3 |b| + |b|^2) + 0.625 (3 rho_3^2 |b| + 3 rho_3 |b|^2 + |b|^3)`;
+//! - and by the rest, at most `r_i theta (1.5 + 0.68 theta) + 0.35 theta^4` for
+//!   `theta <= 0.3`: the joint's part `dw_i` turned by the platform (`((y_i - x_i) x dw_i)^T
+//!   J_l + (x_i x dw_i)^T (J_l - I)`, with `|y_i - x_i| <= theta` and `|J_l - I| <= theta / 2 +
+//!   theta^2 / 6`), and the orders from 4 on (`0.258 theta^4 + 0.0875 theta^5 + ...`).
 //!
 //! And `|T(0)_k| <= t_k = |(Yv G(0, c))_k| + sum_i |Yv_ki| g_i`, with `g_i` the bound of
 //! `|G_i(0, q) - G_i(0, c)|` of `implicit.rs`. Where `t + K rho <= rho` componentwise, `T` maps
@@ -136,6 +138,18 @@ impl OrientedBox {
         }));
         let second = (yv * second * v).abs();
         let second = Matrix3::from_fn(|k, j| second[(k, j)] + slack[k]);
+        // |Yv C3 V|: the third order along the last axis, kept exactly.
+        let third = Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
+            let turned = last.cross(&c.x[i]);
+            let twice = last.cross(&turned);
+            (last.cross(&twice).cross(&c.w[i]) / 6.0
+                + 0.25 * twice.cross(&c.w[i]).cross(&last)
+                + turned.cross(&c.w[i]).cross(&last).cross(&last) / 6.0
+                - a[i].cross(&last) / 24.0)
+                .transpose()
+        }));
+        let third = (yv * third * v).abs();
+        let third = Matrix3::from_fn(|k, j| third[(k, j)] + slack[k]);
         let start: [f64; 3] = std::array::from_fn(|k| {
             let gk = (0..3).map(|i| abs_yv[(k, i)] * c.moved[i]).sum::<f64>();
             ((yv.row(k) * c.residual)[0].abs() + gk) * (1.0 + MARGIN) + 1e-300
@@ -146,18 +160,21 @@ impl OrientedBox {
                 return None;
             }
             let across = rho[0].hypot(rho[1]) * (1.0 + 1e-12);
+            let (along, t2) = (rho[2], theta * theta);
             let rest: [f64; 3] = std::array::from_fn(|i| {
                 c.r[i] * theta * (1.5 + 0.68 * theta)
-                    + 7.0 / 3.0 * rho[2] * across
+                    + 7.0 / 3.0 * along * across
                     + 7.0 / 6.0 * across * across
-                    + 0.75 * theta * theta * theta
+                    + 0.625 * across * (3.0 * along * along + 3.0 * along * across + across * across)
+                    + 0.35 * t2 * t2
             });
             let k = fixed
                 + Matrix3::from_fn(|k, _| (0..3).map(|i| abs_yv[(k, i)] * rest[i]).sum::<f64>())
                 + linear[0] * rho[0]
                 + linear[1] * rho[1]
                 + linear[2] * rho[2]
-                + second * (rho[2] * rho[2]);
+                + second * (rho[2] * rho[2])
+                + third * (rho[2] * rho[2] * rho[2]);
             let k_rho = k * Vector3::from(*rho);
             Some(std::array::from_fn(|j| k_rho[j] * (1.0 + MARGIN)))
         };
