@@ -151,15 +151,9 @@ pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Ro
     Some(Ball { region: *region, center, rho, y_matrix: oriented.p, kappa: 0.0, oriented: Some(oriented) })
 }
 
-/// First-order models on the ball's region of the vectors `R x` for the platform-frame vectors
-/// `xs`.
-fn models<const N: usize>(
-    px: &Sampler,
-    g: &GeneralLegs,
-    span: &Span,
-    ball: &Ball,
-    xs: [Vector3<f64>; N],
-) -> [AffineVec; N] {
+/// The first-order model on the ball's region of the rotation `delta(q)` from `R_c`,
+/// `R(q) = exp([delta]x) R_c`: `-Y G(0, q)` with the contraction's error.
+fn increment(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> AffineVec {
     let n = px.n;
     let region = &ball.region;
     // G(0, q)_i = (R_c v_i') . w_i(q) - cos alpha2_i.
@@ -175,13 +169,18 @@ fn models<const N: usize>(
             ((0..3).map(|k| b.v[(j, k)].abs() * b.err[k]).sum::<f64>() + b.p_rounding[j]) * (1.0 + MARGIN)
         }),
     };
-    let delta: AffineVec = std::array::from_fn(|k| {
+    std::array::from_fn(|k| {
         let e = errors[k];
         let y = ball.y_matrix.row(k);
         let terms: [Affine; 3] = std::array::from_fn(|i| span.scale(&residual[i], -y[i]));
         let d = span.add(&span.add(&terms[0], &terms[1]), &terms[2]);
         Affine { rem: d.rem + e, dev: d.dev + e, ..d }
-    });
+    })
+}
+
+/// First-order models on the ball's region of the vectors `R x` for the platform-frame vectors
+/// `xs`, from the rotation's model `delta`: `R_c x + delta x R_c x`, within `rho^2 / 2`.
+fn turned<const N: usize>(span: &Span, ball: &Ball, delta: &AffineVec, xs: [Vector3<f64>; N]) -> [AffineVec; N] {
     let e2 = 0.5 * ball.rho * ball.rho * (1.0 + MARGIN);
     xs.map(|x| {
         let x = ball.center * x;
@@ -202,7 +201,8 @@ fn models<const N: usize>(
 /// them) on the region, or `None` where some leg product may fall below the sweep's
 /// threshold (the branch may leave the working mode).
 fn frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> Option<[AffineVec; 3]> {
-    let platform = models(px, g, span, ball, g.closure.v_platform);
+    let delta = increment(px, g, span, ball);
+    let platform = turned(span, ball, &delta, g.closure.v_platform);
     let n = px.n;
     for (i, v) in platform.iter().enumerate() {
         let w = span.rotated(ball.region.c[i], i, &n.w0[i], &n.uw0[i]);
@@ -218,7 +218,7 @@ fn frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> Option<[Aff
             return None;
         }
     }
-    Some(models(px, g, span, ball, [Vector3::y(), Vector3::z(), Vector3::x()]))
+    Some(turned(span, ball, &delta, [Vector3::y(), Vector3::z(), Vector3::x()]))
 }
 
 impl Ball {
