@@ -23,6 +23,23 @@ pub const LEG_SINGULAR_RHO: f64 = 1e-12;
 /// [`KinematicsError::Singular`] where the leg is serially singular (`v` along `u`, or the
 /// two roots meet).
 pub fn leg_joint(leg: &Leg, v: &Vector3<f64>, sign: f64, index: usize) -> Result<f64, KinematicsError> {
+    let (_, (sin, cos)) = leg_closure(leg, v, sign, index)?;
+    Ok(sin.atan2(cos))
+}
+
+/// The intermediate axis that closes `leg` on `v` with the working-mode sign `sign`, and its
+/// joint's `(sin q, cos q)`, as [`leg_joint`] but with no trigonometric call: for
+/// `q = atan2(B, A) +- acos(C / rho)`, the angle-sum formulas from `(A, B) / rho` and
+/// `(C / rho, sqrt((1 - C / rho)(1 + C / rho)))`.
+///
+/// # Errors
+/// As [`leg_joint`].
+pub fn leg_closure(
+    leg: &Leg,
+    v: &Vector3<f64>,
+    sign: f64,
+    index: usize,
+) -> Result<(Vector3<f64>, (f64, f64)), KinematicsError> {
     let (a, b, c) = leg.closure_coefficients(v);
     let rho = a.hypot(b);
     if !(rho >= LEG_SINGULAR_RHO) {
@@ -43,14 +60,38 @@ pub fn leg_joint(leg: &Leg, v: &Vector3<f64>, sign: f64, index: usize) -> Result
             ratio.abs()
         )));
     }
-    let (base, half) = (b.atan2(a), ratio.acos());
-    let mode_sign = |q: f64| leg.intermediate_axis(q).dot(&leg.u.cross(v));
-    let (first, second) = (base + half, base - half);
-    let (p, m) = (mode_sign(first), mode_sign(second));
+    let (cos_base, sin_base) = (a / rho, b / rho);
+    let (cos_half, sin_half) = (ratio, ((1.0 - ratio) * (1.0 + ratio)).sqrt());
+    let along = leg.u.dot(&leg.w0);
+    let (normal, turned) = (leg.w0 - leg.u * along, leg.u.cross(&leg.w0));
+    let axis = |(sin, cos): (f64, f64)| normal * cos + turned * sin + leg.u * along;
+    let first = (sin_base * cos_half + cos_base * sin_half, cos_base * cos_half - sin_base * sin_half);
+    let second = (sin_base * cos_half - cos_base * sin_half, cos_base * cos_half + sin_base * sin_half);
+    let (w_first, w_second) = (axis(first), axis(second));
+    let normal_to = leg.u.cross(v);
+    let (p, m) = (w_first.dot(&normal_to), w_second.dot(&normal_to));
     if p == 0.0 || m == 0.0 || p.signum() == m.signum() {
         return Err(KinematicsError::Singular(format!("leg {index} is serially singular: its two closures meet")));
     }
-    Ok(crate::tilt_torsion::wrap_pi(if p.signum() == sign.signum() { first } else { second }))
+    Ok(if p.signum() == sign.signum() { (w_first, first) } else { (w_second, second) })
+}
+
+/// The intermediate axes that put the platform of `robot` at `r` in working mode `mode`
+/// ([`leg_closure`]).
+///
+/// # Errors
+/// As [`leg_joint`], for the first leg that fails.
+pub fn inverse_axes(
+    robot: &Robot,
+    r: &Rotation3<f64>,
+    mode: WorkingMode,
+) -> Result<[Vector3<f64>; 3], KinematicsError> {
+    let v = robot.platform_axes(r);
+    let mut w = [Vector3::zeros(); 3];
+    for i in 0..3 {
+        w[i] = leg_closure(&robot.legs[i], &v[i], mode.sign(i), i + 1)?.0;
+    }
+    Ok(w)
 }
 
 /// The joint angles that put the platform of `robot` at `r` in working mode `mode`.

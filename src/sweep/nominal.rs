@@ -158,11 +158,10 @@ impl Nominal {
         signs: [f64; 3],
     ) -> Result<Self, NoNominal> {
         let mode = crate::agile_eye::WorkingMode::from_products(signs).expect("signs of +-1");
-        let q0 = crate::robot::ik::inverse_kinematics(robot, r0, mode).map_err(|e| match e {
+        let w = crate::robot::ik::inverse_axes(robot, r0, mode).map_err(|e| match e {
             crate::error::KinematicsError::Unreachable(_) => NoNominal::Unreachable,
             _ => NoNominal::Singular,
         })?;
-        let w = robot.intermediate_axes(&q0);
         // The columns of R0, ordered as the Agile Eye's platform axes.
         let v0 = platform_axes(r0);
         let axis = robot.axis_platform;
