@@ -43,7 +43,7 @@ use crate::agile_eye::platform_axes;
 use crate::sweep::method::{PixelMax, Status};
 use crate::sweep::nominal::{GeneralLegs, SAMPLE_SINGULAR_SINE};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap};
 
 /// The largest ball radius the rotation's bound `1.55 rho` is used with (radians).
 const RHO_MAX: f64 = 0.3;
@@ -338,10 +338,24 @@ struct Part {
     holder: u32,
 }
 
+/// What a pixel's searches learn of a region, shared by its two goals (whose first regions
+/// are the same): the branch at its center, and its ball with the platform's columns there
+/// (`None` where it could not be enclosed or modelled), keyed by the region's bits.
+#[derive(Default)]
+struct Known(HashMap<[u64; 6], (Rotation3<f64>, Option<(Ball, [AffineVec; 3])>)>);
+
 /// Maximises `goal` over the box within `budget` regions, `root` the ball holding the whole
 /// box's center (the whole box's own, or a smaller one's about the nominal): the largest bound
-/// left (radians), or `None` where it cannot close.
-fn maximize(px: &Sampler, g: &GeneralLegs, root: &Ball, goal: Goal, s: &mut Search, budget: usize) -> Option<f64> {
+/// left (radians), or `None` where it cannot close; `known` holds the regions met before.
+fn maximize(
+    px: &Sampler,
+    g: &GeneralLegs,
+    root: &Ball,
+    goal: Goal,
+    s: &mut Search,
+    budget: usize,
+    known: &mut Known,
+) -> Option<f64> {
     let mut balls: Vec<Ball> = vec![*root];
     let whole = Part { region: Region::whole(px.eps()), holder: 0 };
     let mut open = BinaryHeap::from([ByUpper { upper: f64::INFINITY, item: whole }]);
@@ -353,19 +367,29 @@ fn maximize(px: &Sampler, g: &GeneralLegs, root: &Ball, goal: Goal, s: &mut Sear
         if upper <= s.limit(goal) {
             return Some(left.max(upper));
         }
-        // The branch at the center: from the holder's ball where its region holds the center
-        // (the part of a region that could not be enclosed may lie outside), else followed
-        // there from the holder's center, the ball that reaches it becoming the holder.
-        let (center, index) = if balls[index as usize].region.contains(&region.c) {
-            (balls[index as usize].branch_at(px, g, &region.c)?, index)
-        } else {
-            let (center, reached) = follow(px, g, &balls[index as usize], region.c)?;
-            balls.push(reached);
-            (center, (balls.len() - 1) as u32)
+        let key = std::array::from_fn(|k| if k < 3 { region.c[k] } else { region.r[k - 3] }.to_bits());
+        let (center, index, enclosed) = match known.0.get(&key) {
+            Some(&(center, enclosed)) => (center, index, enclosed),
+            None => {
+                // The branch at the center: from the holder's ball where its region holds the
+                // center (the part of a region that could not be enclosed may lie outside), else
+                // followed there from the holder's center, the ball that reaches it becoming
+                // the holder.
+                let (center, index) = if balls[index as usize].region.contains(&region.c) {
+                    (balls[index as usize].branch_at(px, g, &region.c)?, index)
+                } else {
+                    let (center, reached) = follow(px, g, &balls[index as usize], region.c)?;
+                    balls.push(reached);
+                    (center, (balls.len() - 1) as u32)
+                };
+                let span = Span { r: region.r };
+                let ball = if region.is_point() { None } else { enclose(px, g, &region, center) };
+                let enclosed = ball.and_then(|b| Some((b, frame(px, g, &span, &b)?)));
+                known.0.insert(key, (center, enclosed));
+                (center, index, enclosed)
+            }
         };
-        let span = Span { r: region.r };
-        let enclosed = if region.is_point() { None } else { enclose(px, g, &region, center) };
-        let Some((ball, v)) = enclosed.and_then(|b| Some((b, frame(px, g, &span, &b)?))) else {
+        let Some((ball, v)) = enclosed else {
             if region.is_point() {
                 let here = Sample::new(region.c, px.n.measures(&platform_axes(&center)));
                 s.attain(px, &here, region.c);
@@ -452,8 +476,9 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
             s.attain(px, &c, corner);
         }
     }
-    let alpha_upper = maximize(px, g, &root, Goal::Tilt, &mut s, budget);
-    let beta_upper = alpha_upper.and_then(|_| maximize(px, g, &root, Goal::Twist, &mut s, budget));
+    let mut known = Known::default();
+    let alpha_upper = maximize(px, g, &root, Goal::Tilt, &mut s, budget, &mut known);
+    let beta_upper = alpha_upper.and_then(|_| maximize(px, g, &root, Goal::Twist, &mut s, budget, &mut known));
     let (alpha, beta) = (s.alpha, s.beta);
     let settled = |upper: Option<f64>, value: f64| upper.filter(|u| *u <= value * (1.0 + tol)).map(|u| u.max(value));
     let (a, b) = (settled(alpha_upper, alpha.value), settled(beta_upper, beta.value));
