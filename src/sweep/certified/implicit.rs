@@ -342,7 +342,10 @@ struct Part {
 /// are the same): the branch at its center, and its ball with the platform's columns there
 /// (`None` where it could not be enclosed or modelled), keyed by the region's bits.
 #[derive(Default)]
-struct Known(HashMap<[u64; 6], (Rotation3<f64>, Option<(Ball, [AffineVec; 3])>)>);
+struct Known(HashMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
+
+/// A region's ball and the platform's columns on it.
+type Enclosed = (Ball, [AffineVec; 3]);
 
 /// Maximises `goal` over the box within `budget` regions, `root` the ball holding the whole
 /// box's center (the whole box's own, or a smaller one's about the nominal): the largest bound
