@@ -827,24 +827,30 @@ mod certified {
         let wrist = file::parse(MY_WRIST, "my-wrist").unwrap();
         let orbita = presets::preset("orbita3d").unwrap();
         let bai = presets::preset("bai-2009").unwrap();
-        for (robot, eps_deg, least) in [
-            (orbita.clone(), 0.2, 300),
-            (orbita, 1.0, 200),
-            (bai.clone(), 0.2, 80),
-            (bai, 1.0, 35),
-            (wrist.clone(), 0.2, 150),
-            (wrist, 0.5, 30),
+        // The Agile Eye as a file at sigma = 120 deg: pixels next to the curves C_i-, of gains
+        // in the hundreds, certified by the implicit stage's oriented boxes.
+        let agile_eye = file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric.toml").unwrap();
+        for (robot, sigma, eps_deg, least) in [
+            (orbita.clone(), 30, 0.2, 300),
+            (orbita, 30, 1.0, 200),
+            (bai.clone(), 30, 0.2, 80),
+            (bai, 30, 1.0, 35),
+            (wrist.clone(), 30, 0.2, 150),
+            (wrist, 30, 0.5, 30),
+            (agile_eye.clone(), 120, 0.01, 600),
+            (agile_eye, 120, 0.1, 550),
         ] {
             let eps = f64::to_radians(eps_deg);
             let params = SweepParams {
-                sigmas_deg: vec![30],
+                sigmas_deg: vec![sigma],
                 raster: Raster { pixels: 31, theta_max: 80f64.to_radians() },
                 eps,
                 mode: WorkingMode::HOME,
                 robot: Arc::new(robot.clone()),
             };
-            let slice = sweep_slice(&params, 30, &Certified::default(), &|_| {});
+            let slice = sweep_slice(&params, sigma, &Certified::default(), &|_| {});
             let axis = SymmetryAxis::new(robot.axis_platform).unwrap();
+            let closure = dk::Closure::of(&robot);
             let (mut certified, mut closest, mut next_to_open) = (0, f64::INFINITY, 0);
             let p = slice.raster.pixels;
             let open = |i: usize| match &slice.pixels[i] {
@@ -872,7 +878,12 @@ mod certified {
                 let random: Vec<[f64; 3]> =
                     (0..100).map(|_| std::array::from_fn(|_| rng.random_range(-eps..=eps))).collect();
                 for d in grid.chain(random) {
-                    let r = dk::newton(&robot, &[q0[0] + d[0], q0[1] + d[1], q0[2] + d[2]], &r0).unwrap();
+                    let q = [q0[0] + d[0], q0[1] + d[1], q0[2] + d[2]];
+                    // Newton's solution to its tolerance, then one more step, which leaves it exact
+                    // to rounding as the sweep's samples are (next to the singular curves the
+                    // tolerance alone leaves it 1e-13 rad off).
+                    let r = dk::newton(&robot, &q, &r0).unwrap();
+                    let r = closure.step(&robot.intermediate_axes(&q), &r, None);
                     // Newton's solution from the nominal, checked against the branch followed in
                     // 64 steps from it where it lands far (next to the singularities, where the
                     // certified method now settles pixels of large gain).
@@ -886,18 +897,16 @@ mod certified {
                         assert!(apart < 1e-9, "{}: Newton's solution {apart} off the branch", robot.name);
                     }
                     let pair = axis.error_pair(&r0, &r);
+                    // Two solutions exact to rounding differ by the rounding times the DK's
+                    // condition, in the hundreds next to the curves C_i-: by up to 1.1e-14 rad there.
+                    let limit = |up: f64| up * (1.0 + 1e-12) + 1e-13;
                     assert!(
-                        pair.alpha <= alpha_up * (1.0 + 1e-12),
+                        pair.alpha <= limit(alpha_up),
                         "{}: alpha {} above {alpha_up} at {d:?}",
                         robot.name,
                         pair.alpha
                     );
-                    assert!(
-                        pair.beta <= beta_up * (1.0 + 1e-12),
-                        "{}: beta {} above {beta_up} at {d:?}",
-                        robot.name,
-                        pair.beta
-                    );
+                    assert!(pair.beta <= limit(beta_up), "{}: beta {} above {beta_up} at {d:?}", robot.name, pair.beta);
                     closest = closest.min((alpha_up - pair.alpha) / alpha_up);
                 }
             }
