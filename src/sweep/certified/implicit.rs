@@ -43,7 +43,7 @@ use crate::agile_eye::platform_axes;
 use crate::sweep::method::{PixelMax, Status};
 use crate::sweep::nominal::{GeneralLegs, SAMPLE_SINGULAR_SINE};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BTreeMap, BinaryHeap};
 
 /// The largest ball radius the rotation's bound `1.55 rho` is used with (radians).
 const RHO_MAX: f64 = 0.3;
@@ -342,7 +342,7 @@ struct Part {
 /// are the same): the branch at its center, and its ball with the platform's columns there
 /// (`None` where it could not be enclosed or modelled), keyed by the region's bits.
 #[derive(Default)]
-struct Known(HashMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
+struct Known(BTreeMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
 
 /// A region's ball and the platform's columns on it.
 type Enclosed = (Ball, [AffineVec; 3]);
