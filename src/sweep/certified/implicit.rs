@@ -63,10 +63,11 @@ pub(super) struct Ball {
     region: Region,
     center: Rotation3<f64>,
     rho: f64,
-    /// `Y` and the contraction's factor `e + j + p rho` (see the module).
+    /// `Y` and the ball's contraction factor `e + j + p rho` (see the module); on an oriented
+    /// box, `P = V V^T Y` and no factor (the box's errors are its own).
     y_matrix: Matrix3<f64>,
     kappa: f64,
-    /// Where the contraction holds on a box oriented by `J0`'s singular vectors instead of
+    /// Where the contraction holds on a box oriented by `J0`'s near-null direction instead of
     /// on the ball (`oriented.rs`): `rho` is then the box's radius, and the box decides.
     oriented: Option<OrientedBox>,
 }

@@ -1,4 +1,4 @@
-//! The implicit stage's contraction on a box oriented by the singular vectors of `J0`, where
+//! The implicit stage's contraction on a box oriented by the near-null direction of `J0`, where
 //! the ball of `implicit.rs` fails: next to a singularity `J0` nearly annuls one direction, and
 //! over a region the branch moves far along it (the DK's gain there is the inverse of `J0`'s
 //! smallest singular value) and little across. A ball must hold the long axis in every
