@@ -120,10 +120,12 @@ pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Ro
     // The closure's change at the center's rotation: with x_i = R_c v_i', the joint turns
     // `w_i` by `(cos d - 1) p_i + sin d (u_i x w_i)`, so `|G_i(0, q) - G_i(0, c)| <=
     // r_i |b_i| + r_i^2 |m_i| / 2` with `b_i = (u_i x w_i) . x_i`, `m_i = p_i . x_i` at `c`.
+    let x: [Vector3<f64>; 3] = std::array::from_fn(|i| center * g.closure.v_platform[i]);
+    let p: [Vector3<f64>; 3] = std::array::from_fn(|i| w[i] - g.along[i]);
+    let uw: [Vector3<f64>; 3] = std::array::from_fn(|i| g.u[i].cross(&w[i]));
     let moved = std::array::from_fn(|i| {
-        let (x, p) = (center * g.closure.v_platform[i], w[i] - g.along[i]);
         let r = region.r[i];
-        ((r * g.u[i].cross(&w[i]).dot(&x).abs() + 0.5 * r * r * p.dot(&x).abs()) * (1.0 + MARGIN)).min(r)
+        ((r * uw[i].dot(&x[i]).abs() + 0.5 * r * r * p[i].dot(&x[i]).abs()) * (1.0 + MARGIN)).min(r)
     });
     let start = through_y(moved);
     let per_rho = 1.55 * (y * 3f64.sqrt()).min(columns.iter().sum::<f64>());
@@ -136,17 +138,7 @@ pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Ro
         let kappa = e + joints + per_rho * rho;
         return Some(Ball { region: *region, center, rho, y_matrix, kappa, oriented: None });
     }
-    let at_center = Center {
-        x: std::array::from_fn(|i| center * g.closure.v_platform[i]),
-        w: &w,
-        p: std::array::from_fn(|i| w[i] - g.along[i]),
-        uw: std::array::from_fn(|i| g.u[i].cross(&w[i])),
-        residual,
-        j0,
-        y: y_matrix,
-        moved,
-        r: region.r,
-    };
+    let at_center = Center { x, w: &w, p, uw, residual, j0, y: y_matrix, moved, r: region.r };
     let oriented = OrientedBox::enclose(&at_center)?;
     let rho = oriented.radius();
     Some(Ball { region: *region, center, rho, y_matrix: oriented.p, kappa: 0.0, oriented: Some(oriented) })

@@ -117,29 +117,30 @@ impl OrientedBox {
                 + 0.5 * ri * ri * c.x[i].cross(&c.p[i]).dot(&v.column(m)).abs()
         });
         let fixed = Matrix3::from_fn(|k, m| e0[(k, m)] + slack[k]) + abs_yv * s;
+        // `|Yv M V|` of a matrix of rows' changes `M`, with its product's rounding.
+        let through = |m: Matrix3<f64>| {
+            let m = (yv * m * v).abs();
+            Matrix3::from_fn(|k, j| m[(k, j)] + slack[k])
+        };
         // |Yv L_n V| for the singular directions V_n.
         let a: [Vector3<f64>; 3] = std::array::from_fn(|i| c.x[i].cross(&c.w[i]));
         let linear: [Matrix3<f64>; 3] = std::array::from_fn(|n| {
             let vn = v.column(n).into_owned();
-            let l = Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
+            through(Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
                 (vn.cross(&c.x[i]).cross(&c.w[i]) + 0.5 * a[i].cross(&vn)).transpose()
-            }));
-            let m = (yv * l * v).abs();
-            Matrix3::from_fn(|k, j| m[(k, j)] + slack[k])
+            })))
         });
         // |Yv Q3 V|: the rows' change of second order along the last axis, kept exactly.
         let last = v.column(2).into_owned();
-        let second = Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
+        let second = through(Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
             let turned = last.cross(&c.x[i]);
             (0.5 * last.cross(&turned).cross(&c.w[i])
                 + 0.5 * turned.cross(&c.w[i]).cross(&last)
                 + a[i].cross(&last).cross(&last) / 6.0)
                 .transpose()
-        }));
-        let second = (yv * second * v).abs();
-        let second = Matrix3::from_fn(|k, j| second[(k, j)] + slack[k]);
+        })));
         // |Yv C3 V|: the third order along the last axis, kept exactly.
-        let third = Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
+        let third = through(Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| {
             let turned = last.cross(&c.x[i]);
             let twice = last.cross(&turned);
             (last.cross(&twice).cross(&c.w[i]) / 6.0
@@ -147,9 +148,7 @@ impl OrientedBox {
                 + turned.cross(&c.w[i]).cross(&last).cross(&last) / 6.0
                 - a[i].cross(&last) / 24.0)
                 .transpose()
-        }));
-        let third = (yv * third * v).abs();
-        let third = Matrix3::from_fn(|k, j| third[(k, j)] + slack[k]);
+        })));
         let start: [f64; 3] = std::array::from_fn(|k| {
             let gk = (0..3).map(|i| abs_yv[(k, i)] * c.moved[i]).sum::<f64>();
             ((yv.row(k) * c.residual)[0].abs() + gk) * (1.0 + MARGIN) + 1e-300

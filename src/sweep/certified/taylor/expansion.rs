@@ -2,13 +2,13 @@
 //! offsets, and the measures' models built on it (see the parent module).
 
 use super::remainder::{Bounds, LegClosure, Projection, Projections, Residuals, SecondOrderSizes, Sizes};
-use super::{PerAxis, Quadratic, row_sums};
+use super::{PerAxis, Quadratic, form_at, row_sums};
 use crate::agile_eye::jacobian::a_rows;
-use crate::rotation::least_aligned_axis;
+use crate::rotation::{least_aligned_axis, rotation_vector};
 use crate::sweep::certified::margin::MARGIN;
 use crate::sweep::nominal::Nominal;
 use crate::sweep::nominal::SAMPLE_SINGULAR_SINE;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Above this `sum_i |C_i|` (a bound of the condition number of `A`, whose rows are unit
 /// vectors) the model is not used: below it the rounding of `C`, relative `cond 2^-52`,
@@ -49,24 +49,15 @@ pub(super) struct BranchBall {
 
 impl BranchBall {
     /// Whether a DK solution at offsets `delta`, with platform axes `v` (the nominal's `v0`),
-    /// lies in the ball, so that it is the branch: its rotation vector, from
-    /// `M = R R0^T = sum_k v_k v0_k^T` as `theta s / |s|` with `s = vee(M - M^T) / 2 = sin theta
-    /// n` and `cos theta = (tr M - 1) / 2` (accurate at small angles), within the radius of
-    /// `omega^(delta)`, with room for the rounding of both (`1e-12`, against radii of order
-    /// `1 / sum_i |C_i|`, at least `1e-4`).
+    /// lies in the ball, so that it is the branch: the rotation vector of
+    /// `M = R R0^T = sum_k v_k v0_k^T` (`rotation_vector`, accurate at small angles) within the
+    /// radius of `omega^(delta)`, with room for the rounding of both (`1e-12`, against radii of
+    /// order `1 / sum_i |C_i|`, at least `1e-4`).
     pub fn holds(&self, v0: &[Vector3<f64>; 3], v: &[Vector3<f64>; 3], delta: &PerAxis) -> bool {
-        let s = (0..3).map(|k| v0[k].cross(&v[k])).sum::<Vector3<f64>>() / 2.0;
-        let cos = ((0..3).map(|k| v[k].dot(&v0[k])).sum::<f64>() - 1.0) / 2.0;
-        let sin = s.norm();
-        let omega = if sin > 0.0 { s * (sin.atan2(cos) / sin) } else { Vector3::zeros() };
-        let quadratic = |h: &Quadratic| {
-            let d = delta;
-            h[0] * d[0] * d[0]
-                + h[1] * d[1] * d[1]
-                + h[2] * d[2] * d[2]
-                + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
-        };
-        let model = (0..3).map(|k| self.j[k] * delta[k] + self.c[k] * quadratic(&self.forms[k])).sum::<Vector3<f64>>();
+        let m = (0..3).map(|k| v[k] * v0[k].transpose()).sum::<Matrix3<f64>>();
+        let omega = rotation_vector(&Rotation3::from_matrix_unchecked(m));
+        let model =
+            (0..3).map(|k| self.j[k] * delta[k] + self.c[k] * form_at(&self.forms[k], delta)).sum::<Vector3<f64>>();
         (omega - model).norm() + 1e-12 <= self.radius * (1.0 - MARGIN)
     }
 }
@@ -332,14 +323,6 @@ mod tests {
     use crate::tilt_torsion::TiltTorsion;
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
-    /// `delta^T h delta`.
-    fn value(h: &Quadratic, d: &PerAxis) -> f64 {
-        h[0] * d[0] * d[0]
-            + h[1] * d[1] * d[1]
-            + h[2] * d[2] * d[2]
-            + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
-    }
-
     /// `d (delta^T h delta) / d delta_j`.
     fn slope(h: &Quadratic, d: &PerAxis, j: usize) -> f64 {
         let row = [[h[0], h[3], h[4]], [h[3], h[1], h[5]], [h[4], h[5], h[2]]][j];
@@ -365,8 +348,8 @@ mod tests {
         let lin = |c: usize| model.m[0][c] * d[0] + model.m[1][c] * d[1] + model.m[2][c] * d[2];
         let g = &model.g;
         (
-            g[0] * d[0] + g[1] * d[1] + g[2] * d[2] + value(&model.h, d),
-            [lin(0) + value(&model.x1, d), lin(1) + value(&model.x2, d)],
+            g[0] * d[0] + g[1] * d[1] + g[2] * d[2] + form_at(&model.h, d),
+            [lin(0) + form_at(&model.x1, d), lin(1) + form_at(&model.x2, d)],
         )
     }
 

@@ -90,6 +90,14 @@ fn row_sums(h: &Quadratic) -> PerAxis {
     [a[0] + a[3] + a[4], a[1] + a[3] + a[5], a[2] + a[4] + a[5]]
 }
 
+/// `delta^T H delta`.
+fn form_at(h: &Quadratic, d: &PerAxis) -> f64 {
+    h[0] * d[0] * d[0]
+        + h[1] * d[1] * d[1]
+        + h[2] * d[2] * d[2]
+        + 2.0 * (h[3] * d[0] * d[1] + h[4] * d[0] * d[2] + h[5] * d[1] * d[2])
+}
+
 /// `s^T H s` for a sign pattern `s` (`s_j = +-1`).
 fn at_signs(h: &Quadratic, s: &PerAxis) -> f64 {
     h[0] + h[1] + h[2] + 2.0 * (h[3] * s[0] * s[1] + h[4] * s[0] * s[2] + h[5] * s[1] * s[2])
