@@ -1,6 +1,8 @@
 //! The certified method for a robot other than the Agile Eye: its DK has no closed form, so
 //! on each region of the box the branch of the DK continuous from the nominal is enclosed as
-//! an implicit function, by a contraction, and modelled to first order (`affine.rs`); each
+//! an implicit function, by a contraction, and modelled to second order on a ball
+//! (`quadratic.rs`, [`second_order_increment`]), to first order on an oriented box
+//! (`affine.rs`); each
 //! measure is then maximised by the closed-form stage's branch and bound on those models
 //! (`closed_form.rs`: the goals, the models' bounds, narrowing and splitting).
 //!
@@ -26,18 +28,20 @@
 //! lies in the ball of an enclosed region holding `c` (the root's is the nominal pose, which is
 //! the branch at the nominal).
 //!
-//! **The model.** `delta(q) = -Y G(0, q) + E`, `|E| <= (e + j + p rho) rho` (the fixed point
-//! minus one step from zero), with `G(0, q)` modelled from the perturbed axes; then any vector
-//! `x` fixed in the platform is `exp([delta]x) R_c x = R_c x + delta x R_c x + E2`,
-//! `|E2| <= rho^2 / 2`. The columns of `R` give the measures, the platform axes the leg
-//! products, which must stay at least the sweep's threshold (the branch in the working mode).
+//! **The models.** To first order, `delta(q) = -Y G(0, q) + E`, `|E| <= (e + j + p rho) rho`
+//! (the fixed point minus one step from zero), with `G(0, q)` modelled from the perturbed axes;
+//! then any vector `x` fixed in the platform is `exp([delta]x) R_c x = R_c x + delta x R_c x +
+//! E2`, `|E2| <= rho^2 / 2`. To second order, one more step of `T` and one more term of `exp`
+//! ([`second_order_increment`], [`second_order_turned`]), with errors of third order. The
+//! columns of `R` give the measures, the platform axes the leg products, which must stay at
+//! least the sweep's threshold (the branch in the working mode).
 
 use super::affine::{Affine, AffineVec, Span};
 use super::closed_form::{Attained, Goal, Search, any_normal};
 use super::margin::MARGIN;
 use super::oriented::{Center, OrientedBox};
 use super::pixel::{Sample, Sampler};
-use super::quadratic;
+use super::quadratic::{self, Quad, QuadVec};
 use super::region::{ByUpper, Region};
 use crate::agile_eye::platform_axes;
 use crate::sweep::method::{PixelMax, Status};
@@ -191,9 +195,120 @@ fn turned<const N: usize>(span: &Span, ball: &Ball, delta: &AffineVec, xs: [Vect
 }
 
 /// The platform's columns (ordered as the Agile Eye's platform axes, as the measures take
-/// them) on the region, or `None` where some leg product may fall below the sweep's
-/// threshold (the branch may leave the working mode).
-fn frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> Option<[AffineVec; 3]> {
+/// them) on the ball's region, to second order, or `None` where some leg product may fall
+/// below the sweep's threshold (the branch may leave the working mode): on a ball from
+/// [`second_order_increment`], on an oriented box from the first-order model.
+fn frame(px: &Sampler, g: &GeneralLegs, ball: &Ball) -> Option<[QuadVec; 3]> {
+    let span = quadratic::Span::new(ball.region.r);
+    if ball.oriented.is_some() {
+        let v = first_order_frame(px, g, &Span { r: ball.region.r }, ball)?;
+        return Some(v.map(|axis| axis.map(|m| span.lift(&m))));
+    }
+    let w: [QuadVec; 3] = std::array::from_fn(|i| intermediate_axis(px, g, &span, ball, i));
+    let delta = second_order_increment(g, &span, ball, &w);
+    if !legs_in_mode(px, g, ball) {
+        let platform = second_order_turned(&span, ball, &delta, g.closure.v_platform);
+        for (i, v) in platform.iter().enumerate() {
+            // s_i w_i . (u_i x v_i) = s_i v_i . (w_i x u_i).
+            let product = span.scale(&span.dot(v, &span.cross_const(&w[i], &g.u[i])), px.n.signs[i]);
+            if !(span.bounds(&product).0 >= SAMPLE_SINGULAR_SINE * (1.0 + MARGIN)) {
+                return None;
+            }
+        }
+    }
+    Some(second_order_turned(&span, ball, &delta, [Vector3::y(), Vector3::z(), Vector3::x()]))
+}
+
+/// Whether every leg product `s_i w_i . (u_i x v_i)` stays at least the sweep's threshold on
+/// the ball's region, from its value at the center: on the region `v_i` turns by at most
+/// `rho` from `R_c v_i'` and `w_i` by at most `r_i`, so the product moves by at most
+/// `rho + r_i` (`false` where that does not settle it).
+fn legs_in_mode(px: &Sampler, g: &GeneralLegs, ball: &Ball) -> bool {
+    let w = px.axes(&ball.region.c);
+    (0..3).all(|i| {
+        let at_center = px.n.signs[i] * (ball.center * g.closure.v_platform[i]).dot(&w[i].cross(&g.u[i]));
+        let moved = (ball.rho + ball.region.r[i]) * (1.0 + MARGIN) + 8.0 * f64::EPSILON;
+        at_center - moved >= SAMPLE_SINGULAR_SINE * (1.0 + MARGIN)
+    })
+}
+
+/// The intermediate axis `w_i(q)` of leg `i` on the ball's region, to second order.
+fn intermediate_axis(px: &Sampler, g: &GeneralLegs, span: &quadratic::Span, ball: &Ball, i: usize) -> QuadVec {
+    let n = px.n;
+    let w = span.rotated(ball.region.c[i], i, &n.w0[i], &n.uw0[i]);
+    std::array::from_fn(|m| span.combine(g.along[i][m], [(1.0, &w[m])]))
+}
+
+/// `exp([d]x) x - (x + d x x + d x (d x x) / 2)` is at most `|d|^3 / 6 (1 + |d| / 4)` for a
+/// unit `x`: Rodrigues' coefficients `sin t / t` and `(1 - cos t) / t^2` are within `t^2 / 6`
+/// and `t^2 / 24` of `1` and `1 / 2`, on `|d x x| <= t` and `|d x (d x x)| <= t^2`.
+fn exp_tail(t: f64) -> f64 {
+    t * t * t / 6.0 * (1.0 + t / 4.0) * (1.0 + MARGIN)
+}
+
+/// Second-order models on the ball's region of the rotation `delta(q)` from `R_c`: one more
+/// step of the contraction, `delta2 = T(delta1)` from `delta1 = T(0) = -Y G(0, q)`, within
+/// `kappa |delta - delta1| <= kappa^2 rho` of the fixed point (`T` contracts the ball by
+/// `kappa`, and `|delta - delta1| = |T(delta) - T(0)| <= kappa rho`). `G(delta1, q)_i` is
+/// `x_i . w_i + (delta1 x x_i) . w_i + ((delta1 . x_i)(delta1 . w_i) - |delta1|^2 x_i . w_i) / 2`,
+/// `x_i = R_c v_i'`, to within [`exp_tail`]`(rho)` (`delta1` lies in the ball, `x_i` and
+/// `w_i` are unit vectors), which `Y` carries into component `k` as `sum_i |Y_ki|` times it.
+/// `w` holds the intermediate axes' models on the region.
+fn second_order_increment(g: &GeneralLegs, span: &quadratic::Span, ball: &Ball, w: &[QuadVec; 3]) -> QuadVec {
+    let y = &ball.y_matrix;
+    let x: [Vector3<f64>; 3] = std::array::from_fn(|i| ball.center * g.closure.v_platform[i]);
+    let xw: [Quad; 3] = std::array::from_fn(|i| span.dot_const(&x[i], &w[i]));
+    // G(0, q)_i = x_i . w_i(q) - cos alpha2_i, and delta1 = -Y G(0, q).
+    let residual: [Quad; 3] = std::array::from_fn(|i| span.combine(-g.closure.cos_alpha2[i], [(1.0, &xw[i])]));
+    let delta1: QuadVec = std::array::from_fn(|k| {
+        span.combine(0.0, [(-y[(k, 0)], &residual[0]), (-y[(k, 1)], &residual[1]), (-y[(k, 2)], &residual[2])])
+    });
+    let square = span.dot(&delta1, &delta1);
+    let at_delta1: [Quad; 3] = std::array::from_fn(|i| {
+        // (d x x) . w = -d . (w x x), and (d x (d x x)) . w = (d . x)(d . w) - |d|^2 x . w.
+        let first = span.dot(&delta1, &span.cross_const(&w[i], &x[i]));
+        let turned = span.mul(&span.dot_const(&x[i], &delta1), &span.dot(&delta1, &w[i]));
+        let shrunk = span.mul(&square, &xw[i]);
+        span.combine(0.0, [(1.0, &residual[i]), (-1.0, &first), (0.5, &turned), (-0.5, &shrunk)])
+    });
+    let (tail, fixed) = (exp_tail(ball.rho), ball.kappa * ball.kappa * ball.rho * (1.0 + MARGIN));
+    std::array::from_fn(|k| {
+        let d = span.combine(
+            0.0,
+            [(1.0, &delta1[k]), (-y[(k, 0)], &at_delta1[0]), (-y[(k, 1)], &at_delta1[1]), (-y[(k, 2)], &at_delta1[2])],
+        );
+        let e = (y[(k, 0)].abs() + y[(k, 1)].abs() + y[(k, 2)].abs()) * tail + fixed;
+        Quad { rem: d.rem + e, ..d }
+    })
+}
+
+/// Second-order models on the ball's region of the vectors `R x` for the platform-frame unit
+/// vectors `xs`, from the rotation's model `delta`:
+/// `y + delta x y + (delta (delta . y) - |delta|^2 y) / 2`, `y = R_c x`, within
+/// [`exp_tail`]`(rho)` (the fixed point lies in the ball).
+fn second_order_turned<const N: usize>(
+    span: &quadratic::Span,
+    ball: &Ball,
+    delta: &QuadVec,
+    xs: [Vector3<f64>; N],
+) -> [QuadVec; N] {
+    let tail = exp_tail(ball.rho);
+    let square = span.dot(delta, delta);
+    xs.map(|x| {
+        let y = ball.center * x;
+        let along = span.dot_const(&y, delta);
+        let [d0, d1, d2] = delta;
+        // (delta x y)_m, then the second order's delta_m (delta . y) / 2 and -|delta|^2 y_m / 2.
+        let term = |m: usize, a: (f64, &Quad), b: (f64, &Quad)| {
+            let f = span.combine(y[m], [a, b, (0.5, &span.mul(&delta[m], &along)), (-0.5 * y[m], &square)]);
+            Quad { rem: f.rem + tail, ..f }
+        };
+        [term(0, (y.z, d1), (-y.y, d2)), term(1, (y.x, d2), (-y.z, d0)), term(2, (y.y, d0), (-y.x, d1))]
+    })
+}
+
+/// The platform's columns on the region to first order, as [`frame`] checks the leg products.
+fn first_order_frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> Option<[AffineVec; 3]> {
     let delta = increment(px, g, span, ball);
     let platform = turned(span, ball, &delta, g.closure.v_platform);
     let n = px.n;
@@ -338,7 +453,7 @@ struct Part {
 struct Known(BTreeMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
 
 /// A region's ball and the platform's columns on it.
-type Enclosed = (Ball, [AffineVec; 3]);
+type Enclosed = (Ball, [QuadVec; 3]);
 
 /// Maximises `goal` over the box within `budget` regions, `root` the ball holding the whole
 /// box's center (the whole box's own, or a smaller one's about the nominal): the largest bound
@@ -378,9 +493,8 @@ fn maximize(
                     balls.push(reached);
                     (center, (balls.len() - 1) as u32)
                 };
-                let span = Span { r: region.r };
                 let ball = if region.is_point() { None } else { enclose(px, g, &region, center) };
-                let enclosed = ball.and_then(|b| Some((b, frame(px, g, &span, &b)?)));
+                let enclosed = ball.and_then(|b| Some((b, frame(px, g, &b)?)));
                 known.0.insert(key, (center, enclosed));
                 (center, index, enclosed)
             }
@@ -399,10 +513,7 @@ fn maximize(
         };
         // The center's branch, as solved to rounding.
         s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(&center))), region.c);
-        // The goals are modelled to second order; these first-order models enter with no
-        // Hessian.
         let span = quadratic::Span::new(region.r);
-        let v = v.map(|axis| axis.map(|m| span.lift(&m)));
         // A goal's own condition failing on the region (alpha below 90 deg, every rotation
         // within 120 deg of the nominal) splits it, its ball holding the parts' centers.
         let Some(model) = goal.model(px, &span, &v, &s.tilt_direction(px, &region, &v)) else {
@@ -497,6 +608,72 @@ mod tests {
     const AGILE_EYE_SYMMETRIC: &str = "name = \"agile-eye-symmetric\"\nsigma0_deg = 60\n[symmetric]\n\
         alpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 54.735610317245346\n\
         platform_cone_deg = 54.735610317245346\nplatform_offset_deg = 120\n";
+
+    #[test]
+    fn the_second_order_model_holds_the_branch_and_is_tighter_than_the_first() {
+        // Where the ball holds, at offsets of its region: the platform's columns on the branch
+        // (followed from the center in 32 Newton steps) lie within the second-order models'
+        // remainders, which are not vacuous, and which are below the first-order models'.
+        let robot = file::parse(AGILE_EYE_SYMMETRIC, "aes").unwrap();
+        let mut rng = StdRng::seed_from_u64(7);
+        let (mut balls, mut tighter, mut worst) = (0, 0, 0.0f64);
+        for k in 0..600 {
+            let (phi, theta) = (rng.random_range(-180.0..180.0f64), rng.random_range(10.0..88.0f64));
+            let sigma = [120.0f64, 0.0, 60.0][k % 3];
+            let tt = TiltTorsion::new(phi.to_radians(), theta.to_radians(), sigma.to_radians());
+            let r0 = robot.orientation_from_tt(tt);
+            let eps = [0.01f64, 0.1, 1.0][(k / 3) % 3].to_radians();
+            let Ok(n) = Nominal::of_robot(&robot, &r0, eps, WorkingMode::HOME.signs()) else { continue };
+            let (px, g) = (Sampler::new(&n), n.general.as_ref().unwrap());
+            // The whole box, or a half-box about a point of it, whose branch is followed there.
+            let region = if k % 2 == 0 {
+                Region { c: [0.0; 3], r: [eps; 3] }
+            } else {
+                Region { c: std::array::from_fn(|_| eps * rng.random_range(-0.5..0.5)), r: [eps / 2.0; 3] }
+            };
+            let follow = |to: &[f64; 3], from: &[f64; 3], start: Rotation3<f64>| {
+                let mut branch = start;
+                for step in 1..=32 {
+                    let at = std::array::from_fn(|j| from[j] + (to[j] - from[j]) * step as f64 / 32.0);
+                    branch = g.closure.solve(&px.axes(&at), &branch, None, 40, 1e-15)?;
+                }
+                Some(branch)
+            };
+            let Some(center) = follow(&region.c, &[0.0; 3], g.r0) else { continue };
+            let Some(ball) = enclose(&px, g, &region, center) else { continue };
+            if ball.oriented.is_some() {
+                continue;
+            }
+            let (Some(second), Some(first)) =
+                (frame(&px, g, &ball), first_order_frame(&px, g, &Span { r: region.r }, &ball))
+            else {
+                continue;
+            };
+            balls += 1;
+            let rem = |v: &[QuadVec; 3]| v.iter().flatten().map(|m| m.rem).fold(0.0, f64::max);
+            let first_rem = first.iter().flatten().map(|m| m.rem).fold(0.0, f64::max);
+            tighter += usize::from(rem(&second) < first_rem);
+            for _ in 0..8 {
+                let q: [f64; 3] = std::array::from_fn(|j| region.c[j] + region.r[j] * rng.random_range(-1.0..=1.0));
+                let branch = follow(&q, &region.c, center).unwrap();
+                let columns = platform_axes(&branch);
+                let d: [f64; 3] = std::array::from_fn(|j| q[j] - region.c[j]);
+                for (model, column) in second.iter().zip(&columns) {
+                    for m in 0..3 {
+                        let f = &model[m];
+                        let off = (column[m] - f.value - quadratic::quadratic_at(&f.grad, &f.hess, &d)).abs();
+                        assert!(off <= f.rem * (1.0 + 1e-9) + 1e-15, "{off:e} against {:e} at {q:?}", f.rem);
+                        worst = worst.max(off / f.rem);
+                    }
+                }
+            }
+        }
+        // 439 balls; the worst error is 0.056 of its bound; the second-order remainders are a
+        // median 0.024 (at most 0.49) of the first-order models' errors.
+        assert!(balls > 150, "only {balls} balls");
+        assert!(worst > 1e-3, "vacuous: the worst error is {worst} of its bound");
+        assert!(tighter == balls, "{tighter} of {balls} tighter");
+    }
 
     #[test]
     fn the_oriented_box_holds_the_branch_and_bounds_its_models_error() {

@@ -301,6 +301,32 @@ impl Span {
         [term(1, 2), term(2, 0), term(0, 1)]
     }
 
+    /// `k0 + sum_j k_j f_j` for constants `k`, with one rounding allowance for the whole sum:
+    /// each coefficient's sum of `N + 1 <= 16` terms errs by at most `(N + 1) 2^-53` times the
+    /// sum of its terms' magnitudes, within `ROUNDING` of the terms' sizes.
+    #[inline(always)]
+    pub fn combine<const N: usize>(&self, constant: f64, terms: [(f64, &Quad); N]) -> Quad {
+        const { assert!(N < 16) };
+        let (mut value, mut grad, mut hess) = (constant, [0.0; 3], [0.0; 6]);
+        let (mut rem, mut size) = (0.0, constant.abs());
+        for (k, f) in terms {
+            value += k * f.value;
+            grad.iter_mut().zip(&f.grad).for_each(|(sum, g)| *sum += k * g);
+            hess.iter_mut().zip(&f.hess).for_each(|(sum, h)| *sum += k * h);
+            rem += k.abs() * f.rem;
+            size += k.abs() * (f.value.abs() + f.lin + f.quad + f.rem);
+        }
+        let (lin, quad) = (linear_bound(&grad, &self.r), quadratic_bound(&hess, &self.rr));
+        Quad { value, grad, hess, rem: rem + ROUNDING * size, lin, quad }
+    }
+
+    /// `a x k` for a constant vector `k`.
+    #[inline(always)]
+    pub fn cross_const(&self, a: &QuadVec, k: &nalgebra::Vector3<f64>) -> QuadVec {
+        let term = |i: usize, j: usize| self.sub(&self.scale(&a[i], k[j]), &self.scale(&a[j], k[i]));
+        [term(1, 2), term(2, 0), term(0, 1)]
+    }
+
     /// `s a` for a model `s`.
     #[inline(always)]
     pub fn times(&self, a: &QuadVec, s: &Quad) -> QuadVec {
