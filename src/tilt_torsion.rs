@@ -62,6 +62,29 @@ impl TiltTorsion {
         Rotation3::from_matrix_unchecked(Self::tilt_from_sines(self.phi.sin_cos(), self.theta.sin_cos()) * b)
     }
 
+    /// `Q Rz(phi) Ry(theta)`, the part of the orientation `Q R_TT Rz(-sigma0) Q^T` of T&T angles
+    /// taken in the frame `Q` that does not depend on sigma, from `phi.sin_cos()` and
+    /// `theta.sin_cos()`: a sweep computes it once per pixel for all its slices.
+    pub(crate) fn framed_part(q: &Matrix3<f64>, phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Matrix3<f64> {
+        q * Self::tilt_from_sines(phi_sin_cos, theta_sin_cos)
+    }
+
+    /// `Q R_TT Rz(-sigma0) Q^T` from its [`TiltTorsion::framed_part`], `phi.sin_cos()` and
+    /// `(sigma - sigma0).sin_cos()`: `R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - sigma0 -
+    /// phi)`, the last turn's sines from the angle difference, so that a pixel of a slice costs
+    /// no trigonometric call.
+    pub(crate) fn framed_orientation(
+        q: &Matrix3<f64>,
+        part: &Matrix3<f64>,
+        (sp, cp): (f64, f64),
+        (ss, cs): (f64, f64),
+    ) -> Rotation3<f64> {
+        let (s, c) = (ss * cp - cs * sp, cs * cp + ss * sp);
+        let (c0, c1) = (part.column(0), part.column(1));
+        let turned = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, part.column(2).into_owned()]);
+        Rotation3::from_matrix_unchecked(turned * q.transpose())
+    }
+
     /// `Rz(phi) Ry(theta)`, the part of [`TiltTorsion::rotation`] that does not depend on
     /// sigma, from the sines and cosines of `phi` and `theta`.
     pub(crate) fn tilt_from_sines((sp, cp): (f64, f64), (st, ct): (f64, f64)) -> Matrix3<f64> {

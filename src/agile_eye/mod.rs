@@ -113,26 +113,20 @@ pub fn orientation_from_tt(tt: TiltTorsion) -> Rotation3<f64> {
     orientation_from_parts(&tt_pixel_part(phi, tt.theta.sin_cos()), phi, (tt.sigma - SIGMA0).sin_cos())
 }
 
-/// The part of [`orientation_from_tt`] that does not depend on sigma, `Q Rz(phi) Ry(theta)`,
-/// from `phi.sin_cos()` and `theta.sin_cos()`: the sweep computes it once per pixel for all
-/// its slices.
-pub(crate) fn tt_pixel_part(phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Matrix3<f64> {
-    tt_frame().matrix() * TiltTorsion::tilt_from_sines(phi_sin_cos, theta_sin_cos)
+/// The part of [`orientation_from_tt`] that does not depend on sigma, `Q Rz(phi) Ry(theta)`
+/// ([`TiltTorsion::framed_part`] in the Agile Eye's frame).
+fn tt_pixel_part(phi_sin_cos: (f64, f64), theta_sin_cos: (f64, f64)) -> Matrix3<f64> {
+    TiltTorsion::framed_part(tt_frame().matrix(), phi_sin_cos, theta_sin_cos)
 }
 
-/// [`orientation_from_tt`] from its pixel part, `phi.sin_cos()` and
-/// `(sigma - sigma0).sin_cos()`: `R_TT Rz(-sigma0) = Rz(phi) Ry(theta) Rz(sigma - sigma0 - phi)`,
-/// the last turn's sines from the angle difference, so that a pixel of a slice costs no
-/// trigonometric call.
+/// [`orientation_from_tt`] from its pixel part, `phi.sin_cos()` and `(sigma - sigma0).sin_cos()`
+/// ([`TiltTorsion::framed_orientation`] in the Agile Eye's frame).
 pub(crate) fn orientation_from_parts(
     part: &Matrix3<f64>,
-    (sp, cp): (f64, f64),
-    (ss, cs): (f64, f64),
+    phi_sin_cos: (f64, f64),
+    shifted_sigma_sin_cos: (f64, f64),
 ) -> Rotation3<f64> {
-    let (s, c) = (ss * cp - cs * sp, cs * cp + ss * sp);
-    let (c0, c1) = (part.column(0), part.column(1));
-    let turned = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, part.column(2).into_owned()]);
-    Rotation3::from_matrix_unchecked(turned * tt_frame().matrix().transpose())
+    TiltTorsion::framed_orientation(tt_frame().matrix(), part, phi_sin_cos, shifted_sigma_sin_cos)
 }
 
 /// T&T angles of a platform orientation: those of `R_TT = Q^T R Q Rz(sigma0)`.

@@ -30,7 +30,7 @@ pub fn leg_joint(leg: &Leg, v: &Vector3<f64>, sign: f64, index: usize) -> Result
 /// The intermediate axis that closes `leg` on `v` with the working-mode sign `sign`, and its
 /// joint's `(sin q, cos q)`, as [`leg_joint`] but with no trigonometric call: for
 /// `q = atan2(B, A) +- acos(C / rho)`, the angle-sum formulas from `(A, B) / rho` and
-/// `(C / rho, sqrt((1 - C / rho)(1 + C / rho)))`.
+/// `(C / rho, sqrt((1 - C / rho)(1 + C / rho)))` ([`LegIk::closure`]).
 ///
 /// # Errors
 /// As [`leg_joint`].
@@ -40,40 +40,77 @@ pub fn leg_closure(
     sign: f64,
     index: usize,
 ) -> Result<(Vector3<f64>, (f64, f64)), KinematicsError> {
-    let (a, b, c) = leg.closure_coefficients(v);
-    let rho = a.hypot(b);
-    if !(rho >= LEG_SINGULAR_RHO) {
-        // v along u: w . v = (u . w0)(u . v) whatever q, closing the leg at every q or at none.
-        if c.abs() > LEG_SINGULAR_RHO {
-            return Err(KinematicsError::Unreachable(format!(
-                "leg {index} cannot reach its platform axis, along u{index}, at any joint angle"
+    LegIk::of(leg).closure(v, sign, index)
+}
+
+/// A leg's constants as its closed-form IK takes them, computed once per robot where many
+/// poses are solved (a sweep's nominals): `w0`'s parts normal to `u` and along it, `u x w0`,
+/// and `cos alpha2`.
+#[derive(Clone, Copy, Debug)]
+pub struct LegIk {
+    u: Vector3<f64>,
+    normal: Vector3<f64>,
+    turned: Vector3<f64>,
+    along: f64,
+    cos_alpha2: f64,
+}
+
+impl LegIk {
+    pub fn of(leg: &Leg) -> Self {
+        let along = leg.u.dot(&leg.w0);
+        LegIk {
+            u: leg.u,
+            normal: leg.w0 - leg.u * along,
+            turned: leg.u.cross(&leg.w0),
+            along,
+            cos_alpha2: leg.alpha2.cos(),
+        }
+    }
+
+    /// [`leg_closure`] on the leg's constants.
+    ///
+    /// # Errors
+    /// As [`leg_joint`].
+    pub fn closure(
+        &self,
+        v: &Vector3<f64>,
+        sign: f64,
+        index: usize,
+    ) -> Result<(Vector3<f64>, (f64, f64)), KinematicsError> {
+        // A cos q + B sin q = C (the module's comment); |A|, |B| <= 1, so no hypot is needed.
+        let (a, b, c) = (self.normal.dot(v), self.turned.dot(v), self.cos_alpha2 - self.along * self.u.dot(v));
+        let rho = (a * a + b * b).sqrt();
+        if !(rho >= LEG_SINGULAR_RHO) {
+            // v along u: w . v = (u . w0)(u . v) whatever q, closing the leg at every q or at none.
+            if c.abs() > LEG_SINGULAR_RHO {
+                return Err(KinematicsError::Unreachable(format!(
+                    "leg {index} cannot reach its platform axis, along u{index}, at any joint angle"
+                )));
+            }
+            return Err(KinematicsError::Singular(format!(
+                "leg {index} is serially singular: its platform axis is along u{index}"
             )));
         }
-        return Err(KinematicsError::Singular(format!(
-            "leg {index} is serially singular: its platform axis is along u{index}"
-        )));
+        let ratio = c / rho;
+        if !(ratio.abs() <= 1.0) {
+            return Err(KinematicsError::Unreachable(format!(
+                "leg {index} cannot reach its platform axis (|C| / rho = {:.6})",
+                ratio.abs()
+            )));
+        }
+        let (cos_base, sin_base) = (a / rho, b / rho);
+        let (cos_half, sin_half) = (ratio, ((1.0 - ratio) * (1.0 + ratio)).sqrt());
+        let axis = |(sin, cos): (f64, f64)| self.normal * cos + self.turned * sin + self.u * self.along;
+        let first = (sin_base * cos_half + cos_base * sin_half, cos_base * cos_half - sin_base * sin_half);
+        let second = (sin_base * cos_half - cos_base * sin_half, cos_base * cos_half + sin_base * sin_half);
+        let (w_first, w_second) = (axis(first), axis(second));
+        let normal_to = self.u.cross(v);
+        let (p, m) = (w_first.dot(&normal_to), w_second.dot(&normal_to));
+        if p == 0.0 || m == 0.0 || p.signum() == m.signum() {
+            return Err(KinematicsError::Singular(format!("leg {index} is serially singular: its two closures meet")));
+        }
+        Ok(if p.signum() == sign.signum() { (w_first, first) } else { (w_second, second) })
     }
-    let ratio = c / rho;
-    if !(ratio.abs() <= 1.0) {
-        return Err(KinematicsError::Unreachable(format!(
-            "leg {index} cannot reach its platform axis (|C| / rho = {:.6})",
-            ratio.abs()
-        )));
-    }
-    let (cos_base, sin_base) = (a / rho, b / rho);
-    let (cos_half, sin_half) = (ratio, ((1.0 - ratio) * (1.0 + ratio)).sqrt());
-    let along = leg.u.dot(&leg.w0);
-    let (normal, turned) = (leg.w0 - leg.u * along, leg.u.cross(&leg.w0));
-    let axis = |(sin, cos): (f64, f64)| normal * cos + turned * sin + leg.u * along;
-    let first = (sin_base * cos_half + cos_base * sin_half, cos_base * cos_half - sin_base * sin_half);
-    let second = (sin_base * cos_half - cos_base * sin_half, cos_base * cos_half + sin_base * sin_half);
-    let (w_first, w_second) = (axis(first), axis(second));
-    let normal_to = leg.u.cross(v);
-    let (p, m) = (w_first.dot(&normal_to), w_second.dot(&normal_to));
-    if p == 0.0 || m == 0.0 || p.signum() == m.signum() {
-        return Err(KinematicsError::Singular(format!("leg {index} is serially singular: its two closures meet")));
-    }
-    Ok(if p.signum() == sign.signum() { (w_first, first) } else { (w_second, second) })
 }
 
 /// The intermediate axes that put the platform of `robot` at `r` in working mode `mode`
@@ -86,10 +123,21 @@ pub fn inverse_axes(
     r: &Rotation3<f64>,
     mode: WorkingMode,
 ) -> Result<[Vector3<f64>; 3], KinematicsError> {
-    let v = robot.platform_axes(r);
+    inverse_axes_of(&robot.legs.map(|leg| LegIk::of(&leg)), &robot.platform_axes(r), mode)
+}
+
+/// [`inverse_axes`] on the legs' constants and the platform axes `v` (base frame).
+///
+/// # Errors
+/// As [`leg_joint`], for the first leg that fails.
+pub fn inverse_axes_of(
+    legs: &[LegIk; 3],
+    v: &[Vector3<f64>; 3],
+    mode: WorkingMode,
+) -> Result<[Vector3<f64>; 3], KinematicsError> {
     let mut w = [Vector3::zeros(); 3];
     for i in 0..3 {
-        w[i] = leg_closure(&robot.legs[i], &v[i], mode.sign(i), i + 1)?.0;
+        w[i] = legs[i].closure(&v[i], mode.sign(i), i + 1)?.0;
     }
     Ok(w)
 }

@@ -104,9 +104,12 @@ impl Robot {
         std::array::from_fn(|i| r * self.legs[i].v_platform)
     }
 
-    /// Platform orientation from T&T angles: `R = Q R_TT Rz(-sigma0) Q^T`.
+    /// Platform orientation from T&T angles: `R = Q R_TT Rz(-sigma0) Q^T`, through the parts the
+    /// sweep's pixels share ([`TiltTorsion::framed_orientation`]), to the same bits.
     pub fn orientation_from_tt(&self, tt: TiltTorsion) -> Rotation3<f64> {
-        self.tt_frame * tt.rotation() * rot_z(-self.sigma0) * self.tt_frame.inverse()
+        let (q, phi) = (self.tt_frame.matrix(), tt.phi.sin_cos());
+        let part = TiltTorsion::framed_part(q, phi, tt.theta.sin_cos());
+        TiltTorsion::framed_orientation(q, &part, phi, (tt.sigma - self.sigma0).sin_cos())
     }
 
     /// T&T angles of a platform orientation: those of `R_TT = Q^T R Q Rz(sigma0)`.

@@ -26,7 +26,7 @@ pub use nominal::{LeftAssemblyMode, Nominal};
 pub use raster::Raster;
 pub use stats::SliceStats;
 
-use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_parts, orientation_from_tt, tt_pixel_part};
+use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_parts, orientation_from_tt};
 use crate::robot::Robot;
 use crate::tilt_torsion::TiltTorsion;
 use rayon::prelude::*;
@@ -154,7 +154,7 @@ fn nominal_of(r: &nalgebra::Rotation3<f64>, eps: f64, mode: WorkingMode) -> Opti
 }
 
 /// What a pixel's nominal orientation shares with every slice: `phi.sin_cos()` and the
-/// part that does not depend on sigma (see `tt_pixel_part`).
+/// part that does not depend on sigma ([`TiltTorsion::framed_part`] in a robot's T&T frame).
 #[derive(Clone, Copy, Debug)]
 struct PixelAngles {
     phi_sin_cos: (f64, f64),
@@ -168,16 +168,17 @@ impl PixelAngles {
     }
 }
 
-/// The angles of every pixel of `raster` (`None` outside the disc), computed once for all
-/// the slices of a sweep (an arctangent, two sines and a matrix product per pixel: a sixth
-/// of a certified pixel's cost). The last raster's table stays allocated, one per process
-/// whatever the number of slices: 96 bytes a pixel, 3.1 MB at P = 181.
-fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
+/// The angles of every pixel of `raster` (`None` outside the disc) in the T&T frame `q`,
+/// computed once for all the slices of a sweep (an arctangent, two sines and a matrix product
+/// per pixel: a sixth of a certified pixel's cost). The last table stays allocated, one per
+/// process whatever the number of slices: 96 bytes a pixel, 3.1 MB at P = 181.
+fn pixel_angles(raster: Raster, q: &nalgebra::Matrix3<f64>) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
     type Table = std::sync::Arc<Vec<Option<PixelAngles>>>;
-    static LAST: std::sync::Mutex<Option<(Raster, Table)>> = std::sync::Mutex::new(None);
+    static LAST: std::sync::Mutex<Option<(Raster, nalgebra::Matrix3<f64>, Table)>> = std::sync::Mutex::new(None);
     let last = || LAST.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some((r, table)) = last().as_ref()
+    if let Some((r, frame, table)) = last().as_ref()
         && *r == raster
+        && frame == q
     {
         return table.clone();
     }
@@ -188,12 +189,12 @@ fn pixel_angles(raster: Raster) -> std::sync::Arc<Vec<Option<PixelAngles>>> {
             .map(|index| {
                 raster.phi_theta_at(index).map(|(phi, theta)| {
                     let phi_sin_cos = phi.sin_cos();
-                    PixelAngles { phi_sin_cos, part: tt_pixel_part(phi_sin_cos, theta.sin_cos()) }
+                    PixelAngles { phi_sin_cos, part: TiltTorsion::framed_part(q, phi_sin_cos, theta.sin_cos()) }
                 })
             })
             .collect(),
     );
-    *last() = Some((raster, table.clone()));
+    *last() = Some((raster, *q, table.clone()));
     table
 }
 
@@ -210,7 +211,7 @@ pub fn sweep_slice(
     }
     let raster = params.raster;
     let shifted_sigma = (torsion(sigma_deg) - crate::agile_eye::SIGMA0).sin_cos();
-    let angles = pixel_angles(raster);
+    let angles = pixel_angles(raster, crate::agile_eye::tt_frame().matrix());
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
         .with_min_len(8)
@@ -245,15 +246,19 @@ fn sweep_general_slice(
 ) -> Slice {
     let (raster, robot) = (params.raster, &params.robot);
     let signs = params.mode.signs();
+    let q = robot.tt_frame.matrix();
+    let shifted_sigma = (torsion(sigma_deg) - robot.sigma0).sin_cos();
+    let angles = pixel_angles(raster, q);
+    let constants = nominal::RobotConstants::of(robot);
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
         .with_min_len(8)
         .map(|index| {
-            let pixel = match raster.phi_theta_at(index) {
+            let pixel = match &angles[index] {
                 None => Pixel::Outside,
-                Some((phi, theta)) => {
-                    let r0 = robot.orientation_from_tt(TiltTorsion::new(phi, theta, torsion(sigma_deg)));
-                    match Nominal::of_robot(robot, &r0, params.eps, signs) {
+                Some(pixel) => {
+                    let r0 = TiltTorsion::framed_orientation(q, &pixel.part, pixel.phi_sin_cos, shifted_sigma);
+                    match Nominal::of_constants(robot, &constants, &r0, params.eps, signs) {
                         Err(nominal::NoNominal::Unreachable) => Pixel::Unreachable,
                         Err(nominal::NoNominal::Singular) => Pixel::Singular,
                         Ok(nominal) => method.maximize(&nominal).map_or(Pixel::Singular, Pixel::Valid),

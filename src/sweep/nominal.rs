@@ -69,6 +69,23 @@ const CHORD_STEPS: usize = 4;
 /// Closure residuals below this end Newton's method (`crate::robot::dk::NEWTON_TOLERANCE`).
 const NEWTON_TOLERANCE: f64 = crate::robot::dk::NEWTON_TOLERANCE;
 
+/// What every nominal of a robot shares: its legs' constants for the IK and its closure
+/// equations, computed once per slice (they cost six cosines).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RobotConstants {
+    legs: [crate::robot::ik::LegIk; 3],
+    closure: crate::robot::dk::Closure,
+}
+
+impl RobotConstants {
+    pub(crate) fn of(robot: &crate::robot::Robot) -> Self {
+        RobotConstants {
+            legs: robot.legs.map(|leg| crate::robot::ik::LegIk::of(&leg)),
+            closure: crate::robot::dk::Closure::of(robot),
+        }
+    }
+}
+
 /// Why a robot's orientation has no nominal pose in a working mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NoNominal {
@@ -157,8 +174,21 @@ impl Nominal {
         eps: f64,
         signs: [f64; 3],
     ) -> Result<Self, NoNominal> {
+        Self::of_constants(robot, &RobotConstants::of(robot), r0, eps, signs)
+    }
+
+    /// [`Nominal::of_robot`] with the robot's constants computed once (`constants`, of `robot`).
+    pub(crate) fn of_constants(
+        robot: &crate::robot::Robot,
+        constants: &RobotConstants,
+        r0: &Rotation3<f64>,
+        eps: f64,
+        signs: [f64; 3],
+    ) -> Result<Self, NoNominal> {
         let mode = crate::agile_eye::WorkingMode::from_products(signs).expect("signs of +-1");
-        let w = crate::robot::ik::inverse_axes(robot, r0, mode).map_err(|e| match e {
+        let closure = constants.closure;
+        let v: [Vector3<f64>; 3] = std::array::from_fn(|i| r0 * closure.v_platform[i]);
+        let w = crate::robot::ik::inverse_axes_of(&constants.legs, &v, mode).map_err(|e| match e {
             crate::error::KinematicsError::Unreachable(_) => NoNominal::Unreachable,
             _ => NoNominal::Singular,
         })?;
@@ -169,7 +199,6 @@ impl Nominal {
         let g = v0.map(|v| d0.cross(&v));
         let legs = &robot.legs;
         let along: [Vector3<f64>; 3] = std::array::from_fn(|i| legs[i].u * legs[i].u.dot(&w[i]));
-        let closure = crate::robot::dk::Closure::of(robot);
         let general = GeneralLegs {
             u: std::array::from_fn(|i| legs[i].u),
             along,
