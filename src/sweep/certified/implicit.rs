@@ -221,8 +221,9 @@ fn frame(px: &Sampler, g: &GeneralLegs, ball: &Ball) -> Option<[QuadVec; 3]> {
 
 /// Whether every leg product `s_i w_i . (u_i x v_i)` stays at least the sweep's threshold on
 /// the ball's region, from its value at the center: on the region `v_i` turns by at most
-/// `rho` from `R_c v_i'` and `w_i` by at most `r_i`, so the product moves by at most
-/// `rho + r_i` (`false` where that does not settle it).
+/// `rho` from `R_c v_i'` (on an oriented box, `rho` is the radius of a ball holding it) and
+/// `w_i` by at most `r_i`, so the product moves by at most `rho + r_i` (`false` where that
+/// does not settle it).
 fn legs_in_mode(px: &Sampler, g: &GeneralLegs, ball: &Ball) -> bool {
     let w = px.axes(&ball.region.c);
     (0..3).all(|i| {
@@ -307,12 +308,13 @@ fn second_order_turned<const N: usize>(
     })
 }
 
-/// The platform's columns on the region to first order, as [`frame`] checks the leg products.
+/// The platform's columns on the region to first order, with the leg products checked as in
+/// [`frame`].
 fn first_order_frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> Option<[AffineVec; 3]> {
     let delta = increment(px, g, span, ball);
-    let platform = turned(span, ball, &delta, g.closure.v_platform);
     let n = px.n;
-    for (i, v) in platform.iter().enumerate() {
+    let unsettled = !legs_in_mode(px, g, ball);
+    for (i, v) in unsettled.then(|| turned(span, ball, &delta, g.closure.v_platform)).iter().flatten().enumerate() {
         let w = span.rotated(ball.region.c[i], i, &n.w0[i], &n.uw0[i]);
         let w: AffineVec = std::array::from_fn(|m| span.add(&w[m], &span.constant(g.along[i][m])));
         // s_i w_i . (u_i x v_i) = s_i v_i . (w_i x u_i).
@@ -452,6 +454,12 @@ struct Part {
 #[derive(Default)]
 struct Known(BTreeMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
 
+impl Known {
+    fn key(region: &Region) -> [u64; 6] {
+        std::array::from_fn(|k| if k < 3 { region.c[k] } else { region.r[k - 3] }.to_bits())
+    }
+}
+
 /// A region's ball and the platform's columns on it.
 type Enclosed = (Ball, [QuadVec; 3]);
 
@@ -478,7 +486,7 @@ fn maximize(
         if upper <= s.limit(goal) {
             return Some(left.max(upper));
         }
-        let key = std::array::from_fn(|k| if k < 3 { region.c[k] } else { region.r[k - 3] }.to_bits());
+        let key = Known::key(&region);
         let (center, index, enclosed) = match known.0.get(&key) {
             Some(&(center, enclosed)) => (center, index, enclosed),
             None => {
@@ -524,6 +532,11 @@ fn maximize(
             continue;
         };
         let bound = model.upper(&span).min(upper);
+        if bound <= s.limit(goal) {
+            left = left.max(bound);
+            continue;
+        }
+        // The branch where the model points: the value it attains may close other regions.
         let toward = model.toward(&region, px.eps());
         if let Some(at) = sample(px, g, &ball, toward) {
             s.attain(px, &at, toward);
@@ -583,7 +596,12 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
             s.attain(px, &c, corner);
         }
     }
+    // The whole box, where the searches start, is the root's region or one that could not be
+    // enclosed about the nominal, whose branch is `R0`.
     let mut known = Known::default();
+    let whole = Region::whole(px.eps());
+    let enclosed = if root.region == whole { frame(px, g, &root).map(|v| (root, v)) } else { None };
+    known.0.insert(Known::key(&whole), (g.r0, enclosed));
     let alpha_upper = maximize(px, g, &root, Goal::Tilt, &mut s, budget, &mut known);
     let beta_upper = alpha_upper.and_then(|_| maximize(px, g, &root, Goal::Twist, &mut s, budget, &mut known));
     let (alpha, beta) = (s.alpha, s.beta);
