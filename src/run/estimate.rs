@@ -21,7 +21,7 @@ const GENERAL_FACTOR: f64 = 2.9;
 /// Taylor and implicit stages), at eps = 0 and per degree of eps: above the default sweeps of
 /// `orbita3d`, `bai-2009` and the Agile Eye through its file at eps = 0.01, 0.1 and 1 deg
 /// (docs/benchmarks.md, "Estimates").
-const CERTIFIED_GENERAL_S: (f64, f64) = (8.0e-6, 5.0e-4);
+const CERTIFIED_GENERAL_S: (f64, f64) = (7.0e-6, 3.1e-4);
 /// Seconds of one thread per pixel of `certified`, at eps = 0 and per degree of eps.
 const CERTIFIED_S: (f64, f64) = (1.0e-6, 4.3e-5);
 /// Seconds of one thread per pixel of `--compare`.
