@@ -427,6 +427,46 @@ mod tests {
     }
 
     #[test]
+    fn combinations_and_constant_cross_products_hold_as_the_operations_they_fuse() {
+        // `combine` and `cross_const` against the same sums through `scale`, `add` and `mul`:
+        // the same polynomial to rounding, the same remainder but for the roundings'
+        // allowances, and the function within it at sampled points.
+        let (c, h) = ([0.3, -0.2, 0.4], 0.05);
+        let span = Span::new([h; 3]);
+        let shifted = |t: f64| [c[0] + t, c[1] - t, c[2] + 0.5 * t];
+        let f = [model(c, h), model(shifted(0.1), h), model(shifted(-0.2), h)];
+        let k = Vector3::new(0.7, -1.3, 2.1);
+        let fused = span.combine(0.25, [(k.x, &f[0]), (k.y, &f[1]), (k.z, &f[2])]);
+        let chained = span.add(
+            &span.add(&span.add(&span.constant(0.25), &span.scale(&f[0], k.x)), &span.scale(&f[1], k.y)),
+            &span.scale(&f[2], k.z),
+        );
+        let crossed = span.cross_const(&f, &k);
+        let constant: QuadVec = std::array::from_fn(|j| span.constant(k[j]));
+        let reference = span.cross(&f, &constant);
+        for (a, b) in std::iter::once((&fused, &chained)).chain(crossed.iter().zip(&reference)) {
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-14 * (1.0 + y.abs());
+            assert!(close(a.value, b.value) && a.grad.iter().zip(&b.grad).all(|(x, y)| close(*x, *y)));
+            assert!(a.hess.iter().zip(&b.hess).all(|(x, y)| close(*x, *y)));
+            // Only the roundings' allowances differ: the remainders carried are the same.
+            assert!(a.rem <= b.rem * (1.0 + 1e-12) && a.rem >= b.rem * (1.0 - 1e-6), "{:e} against {:e}", a.rem, b.rem);
+        }
+        let at = |p: [f64; 3], t: f64| {
+            eval([p[0] - c[0] + shifted(t)[0], p[1] - c[1] + shifted(t)[1], p[2] - c[2] + shifted(t)[2]])
+        };
+        for n in 0..343 {
+            let d = [n % 7, n / 7 % 7, n / 49].map(|t| h * (t as f64 / 3.0 - 1.0));
+            let p = [c[0] + d[0], c[1] + d[1], c[2] + d[2]];
+            let values = Vector3::new(at(p, 0.0), at(p, 0.1), at(p, -0.2));
+            let exact = [0.25 + k.dot(&values), values.cross(&k).x, values.cross(&k).y, values.cross(&k).z];
+            for (m, e) in [&fused, &crossed[0], &crossed[1], &crossed[2]].iter().zip(exact) {
+                let off = (e - m.value - quadratic_at(&m.grad, &m.hess, &d)).abs();
+                assert!(off <= m.rem, "{off:e} above {:e} at {d:?}", m.rem);
+            }
+        }
+    }
+
+    #[test]
     fn the_bounds_hold_and_point_to_the_largest_value() {
         // Over a fine grid of the region, no value of the model's quadratic part is above
         // `max_of` or below `min_of`; where the Hessian is diagonal and negative the bound is
