@@ -1,7 +1,7 @@
 //! First-order Taylor models on a region of the joint-error box: what the implicit stage
-//! (`implicit.rs`) propagates from the closure's residuals to the platform's axes (its
-//! contraction bounds the rest to first order; the goals are then modelled to second order,
-//! `quadratic.rs`).
+//! (`implicit.rs`) propagates from the closure's residuals to the platform's axes on an
+//! oriented box (its contraction bounds the rest to first order; the goals are then modelled
+//! to second order, `quadratic.rs`, as the branch itself is on a ball).
 //!
 //! An [`Affine`] `f` on the region of center `c` and half-widths `r` states that for every
 //! offset `c + delta` with `|delta_j| <= r_j`,
