@@ -29,9 +29,7 @@ fn run(p: &SweepParams, m: &dyn Maximizer) -> u64 {
 
 /// The Agile Eye in symmetric form: the same robot in its T&T frame, which the sweep solves
 /// through the general path (the robot's IK, Newton's DK from the nominal for every sample).
-const AGILE_EYE_SYMMETRIC: &str = "name = \"agile-eye-symmetric\"\nsigma0_deg = 60\n[symmetric]\n\
-    alpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 54.735610317245346\n\
-    platform_cone_deg = 54.735610317245346\nplatform_offset_deg = 120\n";
+const AGILE_EYE_SYMMETRIC: &str = include_str!("../tests/common/agile-eye-symmetric.toml");
 
 /// [`grid_inner_loop`] through the general path, on the same robot: the cost of Newton's DK
 /// against the closed form, side by side.

@@ -113,16 +113,7 @@ fn the_general_dk_finds_the_agile_eyes_four_assembly_modes_and_its_trivial_solut
 }
 
 /// The Agile Eye in symmetric form: its base frame is the T&T frame.
-const AGILE_EYE_SYMMETRIC: &str = r#"
-name = "agile-eye-symmetric"
-sigma0_deg = 60
-[symmetric]
-alpha1_deg = 90
-alpha2_deg = 90
-base_cone_deg = 54.735610317245346
-platform_cone_deg = 54.735610317245346
-platform_offset_deg = 120
-"#;
+const AGILE_EYE_SYMMETRIC: &str = include_str!("common/agile-eye-symmetric.toml");
 
 #[test]
 fn the_symmetric_form_describes_the_agile_eye() {

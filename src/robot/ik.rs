@@ -15,34 +15,6 @@ use nalgebra::{Rotation3, Vector3};
 /// `u` and every joint angle, or none, closes it.
 pub const LEG_SINGULAR_RHO: f64 = 1e-12;
 
-/// The joint angle, in `(-pi, pi]`, that closes `leg` on the platform axis `v` (base frame)
-/// with the working-mode sign `sign` of `w . (u x v)`.
-///
-/// # Errors
-/// [`KinematicsError::Unreachable`] where no joint angle closes the leg;
-/// [`KinematicsError::Singular`] where the leg is serially singular (`v` along `u`, or the
-/// two roots meet).
-pub fn leg_joint(leg: &Leg, v: &Vector3<f64>, sign: f64, index: usize) -> Result<f64, KinematicsError> {
-    let (_, (sin, cos)) = leg_closure(leg, v, sign, index)?;
-    Ok(sin.atan2(cos))
-}
-
-/// The intermediate axis that closes `leg` on `v` with the working-mode sign `sign`, and its
-/// joint's `(sin q, cos q)`, as [`leg_joint`] but with no trigonometric call: for
-/// `q = atan2(B, A) +- acos(C / rho)`, the angle-sum formulas from `(A, B) / rho` and
-/// `(C / rho, sqrt((1 - C / rho)(1 + C / rho)))` ([`LegIk::closure`]).
-///
-/// # Errors
-/// As [`leg_joint`].
-pub fn leg_closure(
-    leg: &Leg,
-    v: &Vector3<f64>,
-    sign: f64,
-    index: usize,
-) -> Result<(Vector3<f64>, (f64, f64)), KinematicsError> {
-    LegIk::of(leg).closure(v, sign, index)
-}
-
 /// A leg's constants as its closed-form IK takes them, computed once per robot where many
 /// poses are solved (a sweep's nominals): `w0`'s parts normal to `u` and along it, `u x w0`,
 /// and `cos alpha2`.
@@ -67,18 +39,27 @@ impl LegIk {
         }
     }
 
-    /// [`leg_closure`] on the leg's constants.
+    /// The closure on the platform axis `v` (base frame) as `A cos q + B sin q = C`:
+    /// `(A, B, C) = (w0_perp . v, (u x w0) . v, cos alpha2 - (u . w0)(u . v))` (the module's
+    /// comment); `hypot(A, B) = |u x v| sin alpha1`.
+    #[inline]
+    pub fn coefficients(&self, v: &Vector3<f64>) -> (f64, f64, f64) {
+        (self.normal.dot(v), self.turned.dot(v), self.cos_alpha2 - self.along * self.u.dot(v))
+    }
+
+    /// The intermediate axis that closes the leg on the platform axis `v` (base frame) with
+    /// the working-mode sign `sign` of `w . (u x v)`, and its joint's `(sin q, cos q)`, with no
+    /// trigonometric call: for `q = atan2(B, A) +- acos(C / rho)`, the angle-sum formulas from
+    /// `(A, B) / rho` and `(C / rho, sqrt((1 - C / rho)(1 + C / rho)))`. `index` names the leg
+    /// in the errors.
     ///
     /// # Errors
-    /// As [`leg_joint`].
-    pub fn closure(
-        &self,
-        v: &Vector3<f64>,
-        sign: f64,
-        index: usize,
-    ) -> Result<(Vector3<f64>, (f64, f64)), KinematicsError> {
-        // A cos q + B sin q = C (the module's comment); |A|, |B| <= 1, so no hypot is needed.
-        let (a, b, c) = (self.normal.dot(v), self.turned.dot(v), self.cos_alpha2 - self.along * self.u.dot(v));
+    /// [`KinematicsError::Unreachable`] where no joint angle closes the leg;
+    /// [`KinematicsError::Singular`] where the leg is serially singular (`v` along `u`, or the
+    /// two roots meet).
+    pub fn closure(&self, v: &Vector3<f64>, sign: f64, index: usize) -> Result<Closing, KinematicsError> {
+        // |A|, |B| <= 1, so no hypot is needed.
+        let (a, b, c) = self.coefficients(v);
         let rho = (a * a + b * b).sqrt();
         if !(rho >= LEG_SINGULAR_RHO) {
             // v along u: w . v = (u . w0)(u . v) whatever q, closing the leg at every q or at none.
@@ -114,10 +95,10 @@ impl LegIk {
 }
 
 /// The intermediate axes that put the platform of `robot` at `r` in working mode `mode`
-/// ([`leg_closure`]).
+/// ([`LegIk::closure`]).
 ///
 /// # Errors
-/// As [`leg_joint`], for the first leg that fails.
+/// As [`LegIk::closure`], for the first leg that fails.
 pub fn inverse_axes(
     robot: &Robot,
     r: &Rotation3<f64>,
@@ -129,28 +110,32 @@ pub fn inverse_axes(
 /// [`inverse_axes`] on the legs' constants and the platform axes `v` (base frame).
 ///
 /// # Errors
-/// As [`leg_joint`], for the first leg that fails.
+/// As [`LegIk::closure`], for the first leg that fails.
 pub fn inverse_axes_of(
     legs: &[LegIk; 3],
     v: &[Vector3<f64>; 3],
     mode: WorkingMode,
 ) -> Result<[Vector3<f64>; 3], KinematicsError> {
-    let mut w = [Vector3::zeros(); 3];
+    Ok(closures(legs, v, mode)?.map(|(w, _)| w))
+}
+
+/// A leg's closing intermediate axis and its joint's `(sin q, cos q)` ([`LegIk::closure`]).
+pub type Closing = (Vector3<f64>, (f64, f64));
+
+/// Each leg's [`LegIk::closure`] on its platform axis `v_i` in working mode `mode`.
+fn closures(legs: &[LegIk; 3], v: &[Vector3<f64>; 3], mode: WorkingMode) -> Result<[Closing; 3], KinematicsError> {
+    let mut out = [(Vector3::zeros(), (0.0, 1.0)); 3];
     for i in 0..3 {
-        w[i] = legs[i].closure(&v[i], mode.sign(i), i + 1)?.0;
+        out[i] = legs[i].closure(&v[i], mode.sign(i), i + 1)?;
     }
-    Ok(w)
+    Ok(out)
 }
 
 /// The joint angles that put the platform of `robot` at `r` in working mode `mode`.
 ///
 /// # Errors
-/// As [`leg_joint`], for the first leg that fails.
+/// As [`LegIk::closure`], for the first leg that fails.
 pub fn inverse_kinematics(robot: &Robot, r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joints, KinematicsError> {
-    let v = robot.platform_axes(r);
-    let mut q = [0.0; 3];
-    for i in 0..3 {
-        q[i] = leg_joint(&robot.legs[i], &v[i], mode.sign(i), i + 1)?;
-    }
-    Ok(q)
+    let legs = robot.legs.map(|leg| LegIk::of(&leg));
+    Ok(closures(&legs, &robot.platform_axes(r), mode)?.map(|(_, (sin, cos))| sin.atan2(cos)))
 }

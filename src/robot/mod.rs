@@ -57,15 +57,11 @@ impl Leg {
 }
 
 impl Leg {
-    /// The closure on the platform axis `v` (base frame) as `A cos q + B sin q = C`:
-    /// `(A, B, C) = ((w0 - (u . w0) u) . v, (u x w0) . v, cos alpha2 - (u . w0)(u . v))`
-    /// (`crate::robot::ik`); `hypot(A, B) = |u x v| sin alpha1`.
+    /// The closure on the platform axis `v` (base frame) as `A cos q + B sin q = C`
+    /// ([`ik::LegIk::coefficients`]).
     #[inline]
     pub fn closure_coefficients(&self, v: &Vector3<f64>) -> (f64, f64, f64) {
-        let along = self.u.dot(&self.w0);
-        let a = (self.w0 - self.u * along).dot(v);
-        let b = self.u.cross(&self.w0).dot(v);
-        (a, b, self.alpha2.cos() - along * self.u.dot(v))
+        ik::LegIk::of(self).coefficients(v)
     }
 }
 

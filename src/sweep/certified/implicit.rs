@@ -155,9 +155,9 @@ fn increment(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) -> AffineV
     let region = &ball.region;
     // G(0, q)_i = (R_c v_i') . w_i(q) - cos alpha2_i.
     let residual: [Affine; 3] = std::array::from_fn(|i| {
-        let w = span.rotated(region.c[i], i, &n.w0[i], &n.uw0[i]);
-        let along = span.constant(g.along[i].dot(&(ball.center * g.closure.v_platform[i])) - g.closure.cos_alpha2[i]);
-        span.add(&span.dot_const(&(ball.center * g.closure.v_platform[i]), &w), &along)
+        let (w, x) = (span.rotated(region.c[i], i, &n.w0[i], &n.uw0[i]), ball.center * g.closure.v_platform[i]);
+        let along = span.constant(g.along[i].dot(&x) - g.closure.cos_alpha2[i]);
+        span.add(&span.dot_const(&x, &w), &along)
     });
     // The model's error per component: the ball's `kappa rho`, or the box's `V (K rho)`.
     let errors: [f64; 3] = match &ball.oriented {
@@ -623,9 +623,7 @@ mod tests {
 
     /// The Agile Eye's geometry as a robot file: the general path, whose branch next to the
     /// serial singularities `v_i = -u_i` of the slice sigma = 120 deg has gains in the hundreds.
-    const AGILE_EYE_SYMMETRIC: &str = "name = \"agile-eye-symmetric\"\nsigma0_deg = 60\n[symmetric]\n\
-        alpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 54.735610317245346\n\
-        platform_cone_deg = 54.735610317245346\nplatform_offset_deg = 120\n";
+    const AGILE_EYE_SYMMETRIC: &str = include_str!("../../../tests/common/agile-eye-symmetric.toml");
 
     #[test]
     fn the_second_order_model_holds_the_branch_and_is_tighter_than_the_first() {
