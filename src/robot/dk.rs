@@ -129,6 +129,50 @@ impl Closure {
     }
 }
 
+impl Closure {
+    /// Newton's method at `w` from `start`, a close prediction of the solution (a
+    /// continuation's), with each step's own derivative solved by Cramer's rule. It ends with
+    /// the step taken from residuals at most `tolerance`, or with a step shorter than
+    /// [`EXACT_STEP`]: Newton's error after a step is of the order of the step's square, so
+    /// either leaves the solution exact to rounding. `None` where it does not converge within
+    /// `steps` steps or a derivative is singular.
+    #[inline]
+    pub fn solve_continued(
+        &self,
+        w: &[Vector3<f64>; 3],
+        start: &Rotation3<f64>,
+        steps: usize,
+        tolerance: f64,
+    ) -> Option<Rotation3<f64>> {
+        let mut r = *start;
+        for _ in 0..steps {
+            let v = self.platform(&r);
+            let residual = self.residual(&v, w);
+            let delta = cramer(&std::array::from_fn(|i| v[i].cross(&w[i])), &-residual)?;
+            r = exp(&delta) * r;
+            if residual.amax() <= tolerance || delta.norm_squared() <= EXACT_STEP * EXACT_STEP {
+                return Some(r);
+            }
+        }
+        None
+    }
+}
+
+/// A Newton step shorter than this (radians) leaves an error of the order of its square
+/// times the derivative's conditioning: below rounding.
+pub const EXACT_STEP: f64 = 1e-12;
+
+/// The solution `x` of `A x = b`, `A` with rows `a[i]`, by Cramer's rule:
+/// `x = (b_0 (a_1 x a_2) + b_1 (a_2 x a_0) + b_2 (a_0 x a_1)) / det A`; `None` where that is
+/// not finite (`A` singular).
+#[inline(always)]
+fn cramer(a: &[Vector3<f64>; 3], b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let c = [a[1].cross(&a[2]), a[2].cross(&a[0]), a[0].cross(&a[1])];
+    let det = a[0].dot(&c[0]);
+    let x = (c[0] * b[0] + c[1] * b[1] + c[2] * b[2]) / det;
+    x.iter().all(|x| x.is_finite()).then_some(x)
+}
+
 /// `exp([delta]x)` by Rodrigues' formula, `I + a [delta]x + b [delta]x^2` with
 /// `a = sin t / t`, `b = (1 - cos t) / t^2`, `t = |delta|`: below `t = 2^-7` (every step near a
 /// solution) from their series to `t^6`, whose truncation is below `t^8 / 9! < 1e-22`, with no

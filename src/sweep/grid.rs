@@ -4,7 +4,7 @@
 use super::joint_box::BoxLocation;
 use super::method::{Extremum, Maximizer, PixelMax};
 use super::nominal::{LeftAssemblyMode, Nominal, angle_of_tan2_half};
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 /// Running maximum of the two half-tangents over samples, with the sample's indices.
 struct Best {
@@ -44,7 +44,9 @@ impl Best {
 
 /// The paper's method: `samples` values per joint, both ends included, `samples^3`
 /// direct-kinematics solves per pixel. The `3 samples` intermediate axes are computed
-/// once per pixel, not per sample.
+/// once per pixel, not per sample. For a robot other than the Agile Eye, each sample is solved
+/// by continuation from the last ([`Nominal::solve_near`]): a grid step from its solution, not
+/// the box's half-width from the nominal, and on the branch that reaches it.
 #[derive(Clone, Copy, Debug)]
 pub struct Grid {
     /// Values per joint, at least 2.
@@ -70,6 +72,10 @@ impl Maximizer for Grid {
         };
         let (w1, w2, w3) = (axes(0), axes(1), axes(2));
         let mut best = Best::new();
+        if nominal.general.is_some() {
+            return continued(nominal, [&w1, &w2, &w3], best)
+                .map(|best| best.finish(|k| Self::offset(nominal.eps, k, n), nominal.eps, (n * n * n) as u64));
+        }
         for (i, a) in w1.iter().enumerate() {
             for (j, b) in w2.iter().enumerate() {
                 for (k, c) in w3.iter().enumerate() {
@@ -79,6 +85,47 @@ impl Maximizer for Grid {
         }
         Ok(best.finish(|k| Self::offset(nominal.eps, k, n), nominal.eps, (n * n * n) as u64))
     }
+}
+
+/// The grid's samples of a robot other than the Agile Eye, each solved by Newton's method from
+/// the last one's orientation: in the order of the loops, but reversing the inner two on
+/// alternate passes (boustrophedon), so that every sample follows one a grid step away.
+fn continued(nominal: &Nominal, w: [&Vec<Vector3<f64>>; 3], mut best: Best) -> Result<Best, LeftAssemblyMode> {
+    let n = w[0].len();
+    let snake = |pass: usize, k: usize| if pass % 2 == 0 { k } else { n - 1 - k };
+    let mut last = nominal.general.as_ref().expect("a general robot").r0;
+    for i in 0..n {
+        for jj in 0..n {
+            let j = snake(i, jj);
+            // Along a pass, the last solutions extrapolated (the matrices, made orthonormal):
+            // within the cube of the grid's step of the next sample where the branch is smooth.
+            let mut previous: [Option<Rotation3<f64>>; 2] = [None, None];
+            for kk in 0..n {
+                let k = snake(i * n + jj, kk);
+                let sample = [w[0][i], w[1][j], w[2][k]];
+                let (a, b) = (last.matrix(), previous.map(|p| p.map(|p| *p.matrix())));
+                let predicted = match b {
+                    [Some(b), Some(c)] => Some(a * 3.0 - b * 3.0 + c),
+                    [Some(b), None] => Some(a * 2.0 - b),
+                    _ => None,
+                };
+                let starts = predicted.map(|p| [orthonormalized(&p), last]);
+                let starts = starts.as_ref().map_or(std::slice::from_ref(&last), |s| &s[..]);
+                let (r, m) = nominal.solve_near(&sample, starts).expect("a general robot")?;
+                best.update((m.tan2_half_alpha(), m.tan2_half_beta()), [i, j, k]);
+                (previous, last) = ([Some(last), previous[0]], r);
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// `m` made orthonormal by Gram-Schmidt on its columns (an extrapolation of rotations is not).
+#[inline(always)]
+fn orthonormalized(m: &nalgebra::Matrix3<f64>) -> Rotation3<f64> {
+    let x = m.column(0).normalize();
+    let y = (m.column(1) - x * x.dot(&m.column(1))).normalize();
+    Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[x, y, x.cross(&y)]))
 }
 
 /// The 8 corners of the box only: the grid with 2 samples per joint.
@@ -92,5 +139,64 @@ impl Maximizer for Corners {
 
     fn maximize(&self, nominal: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         Grid { samples: 2 }.maximize(nominal)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agile_eye::WorkingMode;
+    use crate::tilt_torsion::TiltTorsion;
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
+    #[test]
+    fn the_continued_grid_finds_the_samples_each_solved_from_the_nominal() {
+        // A robot other than the Agile Eye: the grid solves each sample from its neighbour's
+        // orientation; solved alone from the nominal's, every sample gives the same maxima, at
+        // the same offsets, next to the serial singularities of sigma = 120 deg (the first
+        // pixel, the slice's worst, where a joint error of 0.01 deg tilts the axis by 27.8 deg) as elsewhere.
+        let robot =
+            crate::robot::file::parse(include_str!("../../tests/common/agile-eye-symmetric.toml"), "aes").unwrap();
+        let mut rng = StdRng::seed_from_u64(3);
+        let mut pixels = vec![(-25.312883801874136f64, 81.40737278091507f64, 120.0f64)];
+        pixels.extend(
+            (0..40).map(|k| {
+                (rng.random_range(-180.0..180.0), rng.random_range(5.0..89.0), [120.0, 0.0, 60.0, 90.0][k % 4])
+            }),
+        );
+        let (mut compared, mut worst) = (0, 0.0f64);
+        for (n, (phi, theta, sigma)) in pixels.into_iter().enumerate() {
+            let tt = TiltTorsion::new(phi.to_radians(), theta.to_radians(), sigma.to_radians());
+            let r0 = robot.orientation_from_tt(tt);
+            let nominal = Nominal::of_robot(&robot, &r0, 0.01f64.to_radians(), WorkingMode::HOME.signs());
+            let continued = nominal.as_ref().ok().and_then(|nominal| Grid { samples: 11 }.maximize(nominal).ok());
+            let (Ok(nominal), Some(continued)) = (nominal, continued) else {
+                assert!(n > 0, "the worst pixel has a grid");
+                continue;
+            };
+            let mut alone = Best::new();
+            for i in 0..11 {
+                for j in 0..11 {
+                    for k in 0..11 {
+                        let dq = [i, j, k].map(|n| Grid::offset(nominal.eps, n, 11));
+                        let w = nominal.axes(&dq);
+                        alone.update(nominal.half_tangents_sq(&w).expect("solved alone"), [i, j, k]);
+                    }
+                }
+            }
+            let alone = alone.finish(|k| Grid::offset(nominal.eps, k, 11), nominal.eps, 1331);
+            if n == 0 {
+                assert!(continued.alpha.value > 27.8f64.to_radians(), "{}", continued.alpha.value.to_degrees());
+            }
+            for (c, a) in [(continued.alpha, alone.alpha), (continued.beta, alone.beta)] {
+                let gap = (c.value - a.value).abs() / a.value.max(1e-12);
+                worst = worst.max(gap);
+                assert!(gap <= 1e-9, "pixel ({phi}, {theta}, {sigma}): {} against {}", c.value, a.value);
+                assert_eq!(c.offsets, a.offsets, "pixel ({phi}, {theta}, {sigma})");
+            }
+            compared += 1;
+        }
+        assert!(compared >= 30, "{compared} pixels compared");
+        assert!(worst > 0.0, "the two solves differ by rounding at least somewhere");
     }
 }

@@ -60,6 +60,18 @@ impl GeneralLegs {
             .map(|i| signs[i] * w[i].dot(&self.u[i].cross(&(r * self.closure.v_platform[i]))))
             .fold(f64::INFINITY, f64::min)
     }
+
+    /// The DK at intermediate axes `w` by Newton's method from the nominal orientation, the
+    /// nominal's Jacobian for the first steps and each sample's own after; `None` where it
+    /// does not converge.
+    #[inline(always)]
+    fn from_nominal(&self, w: &[Vector3<f64>; 3]) -> Option<Rotation3<f64>> {
+        let chord = self.chord.as_ref().map(|inverse| (inverse, CHORD_STEPS));
+        let r = self.closure.solve(w, &self.r0, chord, NEWTON_STEPS, NEWTON_TOLERANCE)?;
+        // One step past the tolerance: the chord step shrinks the error by a factor of about
+        // eps, so the solution is then exact to rounding, as the Agile Eye's closed form.
+        Some(self.closure.step(w, &r, self.chord.as_ref()))
+    }
 }
 
 /// Newton steps a sample's DK may take before it counts as singular.
@@ -240,7 +252,9 @@ impl Nominal {
     /// measures; [`LeftAssemblyMode`] where the sample is degenerate, lands more than 120 deg
     /// from the nominal (`1 + tr = 2 + 2 cos(angle)` below 1) or within
     /// [`SAMPLE_SINGULAR_SINE`] of a leg singularity. Every method evaluates samples through
-    /// this, so that they agree to the bit and call the same pixels singular.
+    /// this, so that they agree to the bit and call the same pixels singular (but for the
+    /// grid of a robot other than the Agile Eye, which solves by continuation,
+    /// [`Nominal::solve_near`], with the same checks, to rounding).
     #[inline(always)]
     pub(crate) fn solve(&self, w: &[Vector3<f64>; 3]) -> Result<([Vector3<f64>; 3], PoseMeasures), LeftAssemblyMode> {
         let (v, min_sine) = match &self.general {
@@ -264,13 +278,32 @@ impl Nominal {
         g: &GeneralLegs,
         w: &[Vector3<f64>; 3],
     ) -> Result<([Vector3<f64>; 3], f64), LeftAssemblyMode> {
-        // The nominal's Jacobian for the first steps, each sample's own after.
-        let chord = g.chord.as_ref().map(|inverse| (inverse, CHORD_STEPS));
-        let r = g.closure.solve(w, &g.r0, chord, NEWTON_STEPS, NEWTON_TOLERANCE).ok_or(LeftAssemblyMode)?;
-        // One step past the tolerance: the chord step shrinks the error by a factor of about
-        // eps, so the solution is then exact to rounding, as the Agile Eye's closed form.
-        let r = g.closure.step(w, &r, g.chord.as_ref());
+        let r = g.from_nominal(w).ok_or(LeftAssemblyMode)?;
         Ok((platform_axes(&r), g.min_product(&self.signs, w, &r)))
+    }
+
+    /// [`Nominal::solve`] for a robot other than the Agile Eye, by Newton's method from each of
+    /// `starts` in turn (orientations of samples whose axes are close to `w`: continuation
+    /// along the branch), then from the nominal's, until one converges to a solution in the
+    /// nominal's working mode; with the orientation found. `None` for the Agile Eye.
+    #[inline]
+    pub(crate) fn solve_near(
+        &self,
+        w: &[Vector3<f64>; 3],
+        starts: &[Rotation3<f64>],
+    ) -> Option<Result<(Rotation3<f64>, PoseMeasures), LeftAssemblyMode>> {
+        let g = self.general.as_ref()?;
+        let accepted = |r: Rotation3<f64>| {
+            let m = self.measures(&platform_axes(&r));
+            (m.one_plus_trace >= 1.0 && g.min_product(&self.signs, w, &r) >= SAMPLE_SINGULAR_SINE).then_some((r, m))
+        };
+        for start in starts {
+            let solved = g.closure.solve_continued(w, start, NEWTON_STEPS, NEWTON_TOLERANCE);
+            if let Some(found) = solved.and_then(accepted) {
+                return Some(Ok(found));
+            }
+        }
+        Some(g.from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode))
     }
 
     /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).

@@ -450,13 +450,29 @@ struct Part {
 
 /// What a pixel's searches learn of a region, shared by its two goals (whose first regions
 /// are the same): the branch at its center, and its ball with the platform's columns there
-/// (`None` where it could not be enclosed or modelled), keyed by the region's bits.
+/// (`None` where it could not be enclosed or modelled), keyed by the region's bits. The
+/// entries (about 1.3 kB each) stay where they were first stored; the map holds their indices.
 #[derive(Default)]
-struct Known(BTreeMap<[u64; 6], (Rotation3<f64>, Option<Enclosed>)>);
+struct Known {
+    index: BTreeMap<[u64; 6], u32>,
+    entries: Vec<(Rotation3<f64>, Option<Enclosed>)>,
+}
 
 impl Known {
     fn key(region: &Region) -> [u64; 6] {
         std::array::from_fn(|k| if k < 3 { region.c[k] } else { region.r[k - 3] }.to_bits())
+    }
+
+    /// The index of `region`'s entry, where known.
+    fn find(&self, region: &Region) -> Option<usize> {
+        self.index.get(&Self::key(region)).map(|&k| k as usize)
+    }
+
+    /// Stores `region`'s entry, returning its index.
+    fn insert(&mut self, region: &Region, entry: (Rotation3<f64>, Option<Enclosed>)) -> usize {
+        self.index.insert(Self::key(region), self.entries.len() as u32);
+        self.entries.push(entry);
+        self.entries.len() - 1
     }
 }
 
@@ -486,9 +502,8 @@ fn maximize(
         if upper <= s.limit(goal) {
             return Some(left.max(upper));
         }
-        let key = Known::key(&region);
-        let (center, index, enclosed) = match known.0.get(&key) {
-            Some(&(center, enclosed)) => (center, index, enclosed),
+        let (entry, index) = match known.find(&region) {
+            Some(entry) => (entry, index),
             None => {
                 // The branch at the center: from the holder's ball where its region holds the
                 // center (the part of a region that could not be enclosed may lie outside), else
@@ -503,10 +518,10 @@ fn maximize(
                 };
                 let ball = if region.is_point() { None } else { enclose(px, g, &region, center) };
                 let enclosed = ball.and_then(|b| Some((b, frame(px, g, &b)?)));
-                known.0.insert(key, (center, enclosed));
-                (center, index, enclosed)
+                (known.insert(&region, (center, enclosed)), index)
             }
         };
+        let (center, enclosed) = &known.entries[entry];
         let Some((ball, v)) = enclosed else {
             if region.is_point() {
                 let here = Sample::new(region.c, px.n.measures(&platform_axes(&center)));
@@ -525,7 +540,7 @@ fn maximize(
         // A goal's own condition failing on the region (alpha below 90 deg, every rotation
         // within 120 deg of the nominal) splits it, its ball holding the parts' centers.
         let Some(model) = goal.model(px, &span, &v, &s.tilt_direction(px, &region, &v)) else {
-            balls.push(ball);
+            balls.push(*ball);
             if !split_failed(&mut open, &region, upper, (balls.len() - 1) as u32, &mut failed, smallest) {
                 return None;
             }
@@ -545,7 +560,7 @@ fn maximize(
             left = left.max(bound);
             continue;
         }
-        balls.push(ball);
+        balls.push(*ball);
         let held = (balls.len() - 1) as u32;
         let dropped = model.parts(&region, bound, s.limit(goal), |part, upper| {
             open.push(ByUpper { upper, item: Part { region: part, holder: held } })
@@ -601,7 +616,7 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
     let mut known = Known::default();
     let whole = Region::whole(px.eps());
     let enclosed = if root.region == whole { frame(px, g, &root).map(|v| (root, v)) } else { None };
-    known.0.insert(Known::key(&whole), (g.r0, enclosed));
+    known.insert(&whole, (g.r0, enclosed));
     let alpha_upper = maximize(px, g, &root, Goal::Tilt, &mut s, budget, &mut known);
     let beta_upper = alpha_upper.and_then(|_| maximize(px, g, &root, Goal::Twist, &mut s, budget, &mut known));
     let (alpha, beta) = (s.alpha, s.beta);
