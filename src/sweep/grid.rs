@@ -92,7 +92,7 @@ impl Maximizer for Grid {
 /// alternate passes (boustrophedon), so that every sample follows one a grid step away.
 fn continued(nominal: &Nominal, w: [&Vec<Vector3<f64>>; 3], mut best: Best) -> Result<Best, LeftAssemblyMode> {
     let n = w[0].len();
-    let snake = |pass: usize, k: usize| if pass % 2 == 0 { k } else { n - 1 - k };
+    let snake = |pass: usize, k: usize| if pass.is_multiple_of(2) { k } else { n - 1 - k };
     let mut last = nominal.general.as_ref().expect("a general robot").r0;
     for i in 0..n {
         for jj in 0..n {

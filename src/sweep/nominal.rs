@@ -65,7 +65,7 @@ impl GeneralLegs {
     /// nominal's Jacobian for the first steps and each sample's own after; `None` where it
     /// does not converge.
     #[inline(always)]
-    fn from_nominal(&self, w: &[Vector3<f64>; 3]) -> Option<Rotation3<f64>> {
+    fn solve_from_nominal(&self, w: &[Vector3<f64>; 3]) -> Option<Rotation3<f64>> {
         let chord = self.chord.as_ref().map(|inverse| (inverse, CHORD_STEPS));
         let r = self.closure.solve(w, &self.r0, chord, NEWTON_STEPS, NEWTON_TOLERANCE)?;
         // One step past the tolerance: the chord step shrinks the error by a factor of about
@@ -278,7 +278,7 @@ impl Nominal {
         g: &GeneralLegs,
         w: &[Vector3<f64>; 3],
     ) -> Result<([Vector3<f64>; 3], f64), LeftAssemblyMode> {
-        let r = g.from_nominal(w).ok_or(LeftAssemblyMode)?;
+        let r = g.solve_from_nominal(w).ok_or(LeftAssemblyMode)?;
         Ok((platform_axes(&r), g.min_product(&self.signs, w, &r)))
     }
 
@@ -303,7 +303,7 @@ impl Nominal {
                 return Some(Ok(found));
             }
         }
-        Some(g.from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode))
+        Some(g.solve_from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode))
     }
 
     /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).

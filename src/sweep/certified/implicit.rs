@@ -524,7 +524,7 @@ fn maximize(
         let (center, enclosed) = &known.entries[entry];
         let Some((ball, v)) = enclosed else {
             if region.is_point() {
-                let here = Sample::new(region.c, px.n.measures(&platform_axes(&center)));
+                let here = Sample::new(region.c, px.n.measures(&platform_axes(center)));
                 s.attain(px, &here, region.c);
                 left = left.max(goal.value(&here));
                 continue;
@@ -535,11 +535,11 @@ fn maximize(
             continue;
         };
         // The center's branch, as solved to rounding.
-        s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(&center))), region.c);
+        s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(center))), region.c);
         let span = quadratic::Span::new(region.r);
         // A goal's own condition failing on the region (alpha below 90 deg, every rotation
         // within 120 deg of the nominal) splits it, its ball holding the parts' centers.
-        let Some(model) = goal.model(px, &span, &v, &s.tilt_direction(px, &region, &v)) else {
+        let Some(model) = goal.model(px, &span, v, &s.tilt_direction(px, &region, v)) else {
             balls.push(*ball);
             if !split_failed(&mut open, &region, upper, (balls.len() - 1) as u32, &mut failed, smallest) {
                 return None;
@@ -553,7 +553,7 @@ fn maximize(
         }
         // The branch where the model points: the value it attains may close other regions.
         let toward = model.toward(&region, px.eps());
-        if let Some(at) = sample(px, g, &ball, toward) {
+        if let Some(at) = sample(px, g, ball, toward) {
             s.attain(px, &at, toward);
         }
         if bound <= s.limit(goal) {
