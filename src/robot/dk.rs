@@ -95,7 +95,7 @@ impl Closure {
     pub fn step(&self, w: &[Vector3<f64>; 3], r: &Rotation3<f64>, inverse: Option<&Matrix3<f64>>) -> Rotation3<f64> {
         let v = self.platform(r);
         let delta = Self::update(&v, w, &self.residual(&v, w), inverse).unwrap_or_else(Vector3::zeros);
-        exp(&delta) * r
+        turned(&delta, r)
     }
 
     /// Newton's method at `w` from `start`, until every residual is at most `tolerance`,
@@ -123,7 +123,7 @@ impl Closure {
             if !delta.iter().all(|d| d.is_finite()) {
                 return None;
             }
-            r = exp(&delta) * r;
+            r = turned(&delta, &r);
         }
         None
     }
@@ -149,7 +149,7 @@ impl Closure {
             let v = self.platform(&r);
             let residual = self.residual(&v, w);
             let delta = cramer(&std::array::from_fn(|i| v[i].cross(&w[i])), &-residual)?;
-            r = exp(&delta) * r;
+            r = turned(&delta, &r);
             if residual.amax() <= tolerance || delta.norm_squared() <= EXACT_STEP * EXACT_STEP {
                 return Some(r);
             }
@@ -188,6 +188,22 @@ fn exp(delta: &Vector3<f64>) -> Rotation3<f64> {
     let k = delta.cross_matrix();
     Rotation3::from_matrix_unchecked(Matrix3::identity() + k * a + k * k * b)
 }
+
+/// `exp([delta]x) r`, the update of Newton's method. Below `|delta| = ` [`TINY_STEP`] (the
+/// last steps of every solve), `r + [delta]x r`: the terms dropped from `exp`, at most
+/// `|delta|^2 / 2 < 4.4e-19` in each entry, are below 0.4 % of half an ulp of 1.
+#[inline(always)]
+fn turned(delta: &Vector3<f64>, r: &Rotation3<f64>) -> Rotation3<f64> {
+    if delta.norm_squared() <= TINY_STEP * TINY_STEP {
+        let m = r.matrix();
+        let column = |k: usize| m.column(k) + delta.cross(&m.column(k));
+        return Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[column(0), column(1), column(2)]));
+    }
+    exp(delta) * r
+}
+
+/// The largest step [`turned`] takes to first order: `2^-30` rad.
+const TINY_STEP: f64 = 9.313225746154785e-10;
 
 /// The largest step [`exp`] takes from its series: `2^-7` rad.
 const SMALL_STEP: f64 = 0.0078125;
