@@ -43,8 +43,9 @@ fn grid_inner_loop_general_path(bencher: divan::Bencher) {
 }
 
 /// The default sweep, certified, through the general path on the same robot as
-/// `default_sweep_certified` (the Agile Eye in symmetric form).
-#[divan::bench(sample_count = 3, sample_size = 1)]
+/// `default_sweep_certified` (the Agile Eye in symmetric form), as many samples as that one
+/// so that the two medians compare.
+#[divan::bench(sample_count = 15, sample_size = 1)]
 fn default_sweep_certified_general_path(bencher: divan::Bencher) {
     let mut p = params(181);
     p.robot = std::sync::Arc::new(rotacc::robot::file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric").unwrap());
