@@ -151,24 +151,26 @@ mod tests {
 
     #[test]
     fn the_continued_grid_finds_the_samples_each_solved_from_the_nominal() {
-        // A robot other than the Agile Eye: the grid solves each sample from its neighbour's
-        // orientation; solved alone from the nominal's, every sample gives the same maxima, at
-        // the same offsets, next to the serial singularities of sigma = 120 deg (the first
-        // pixel, the slice's worst, where a joint error of 0.01 deg tilts the axis by 27.8 deg) as elsewhere.
-        let robot =
+        // Robots other than the Agile Eye: the grid solves each sample from its neighbours'
+        // orientations; solved alone from the nominal's, every sample gives the same maxima, at
+        // the same offsets: on the Agile Eye's file next to the serial singularities of sigma =
+        // 120 deg (the first pixel, the slice's worst, where a joint error of 0.01 deg tilts
+        // the axis by 27.8 deg) as elsewhere, and on two presets at eps = 1 deg.
+        let aes =
             crate::robot::file::parse(include_str!("../../tests/common/agile-eye-symmetric.toml"), "aes").unwrap();
+        let presets = ["orbita3d", "bai-2009"].map(|name| crate::robot::presets::preset(name).unwrap());
         let mut rng = StdRng::seed_from_u64(3);
-        let mut pixels = vec![(-25.312883801874136f64, 81.40737278091507f64, 120.0f64)];
-        pixels.extend(
-            (0..40).map(|k| {
-                (rng.random_range(-180.0..180.0), rng.random_range(5.0..89.0), [120.0, 0.0, 60.0, 90.0][k % 4])
-            }),
-        );
-        let (mut compared, mut worst) = (0, 0.0f64);
-        for (n, (phi, theta, sigma)) in pixels.into_iter().enumerate() {
+        let mut cases = vec![(&aes, 0.01f64, -25.312883801874136f64, 81.40737278091507f64, 120.0f64)];
+        for k in 0..80 {
+            let (robot, eps) = if k < 40 { (&aes, 0.01) } else { (&presets[k % 2], 1.0) };
+            let sigma = [120.0, 0.0, 60.0, 90.0, 30.0][k % 5];
+            cases.push((robot, eps, rng.random_range(-180.0..180.0), rng.random_range(5.0..89.0), sigma));
+        }
+        let (mut compared, mut worst, mut ties) = (0, 0.0f64, 0);
+        for (n, (robot, eps, phi, theta, sigma)) in cases.into_iter().enumerate() {
             let tt = TiltTorsion::new(phi.to_radians(), theta.to_radians(), sigma.to_radians());
             let r0 = robot.orientation_from_tt(tt);
-            let nominal = Nominal::of_robot(&robot, &r0, 0.01f64.to_radians(), WorkingMode::HOME.signs());
+            let nominal = Nominal::of_robot(robot, &r0, eps.to_radians(), WorkingMode::HOME.signs());
             let continued = nominal.as_ref().ok().and_then(|nominal| Grid { samples: 11 }.maximize(nominal).ok());
             let (Ok(nominal), Some(continued)) = (nominal, continued) else {
                 assert!(n > 0, "the worst pixel has a grid");
@@ -188,15 +190,21 @@ mod tests {
             if n == 0 {
                 assert!(continued.alpha.value > 27.8f64.to_radians(), "{}", continued.alpha.value.to_degrees());
             }
-            for (c, a) in [(continued.alpha, alone.alpha), (continued.beta, alone.beta)] {
+            let at = |offsets: &[f64; 3]| nominal.error_at(offsets).expect("solved alone");
+            for (m, c, a) in [(0, continued.alpha, alone.alpha), (1, continued.beta, alone.beta)] {
                 let gap = (c.value - a.value).abs() / a.value.max(1e-12);
                 worst = worst.max(gap);
-                assert!(gap <= 1e-9, "pixel ({phi}, {theta}, {sigma}): {} against {}", c.value, a.value);
-                assert_eq!(c.offsets, a.offsets, "pixel ({phi}, {theta}, {sigma})");
+                assert!(gap <= 1e-9, "{} ({phi}, {theta}, {sigma}): {} against {}", robot.name, c.value, a.value);
+                // At the same offsets, or at others where the sample solved alone ties with them
+                // to rounding (opposite vertices next to the box's symmetry).
+                let tie = |o: &[f64; 3]| (if m == 0 { at(o).0 } else { at(o).1 } - a.value).abs() <= 1e-9 * a.value;
+                assert!(c.offsets == a.offsets || tie(&c.offsets), "{} ({phi}, {theta}, {sigma})", robot.name);
+                ties += usize::from(c.offsets != a.offsets);
             }
             compared += 1;
         }
-        assert!(compared >= 30, "{compared} pixels compared");
+        assert!(compared >= 50, "{compared} pixels compared");
+        assert!(ties * 10 <= compared, "{ties} maxima at other offsets, of {compared} pixels");
         assert!(worst > 0.0, "the two solves differ by rounding at least somewhere");
     }
 }
