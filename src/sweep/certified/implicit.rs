@@ -452,13 +452,20 @@ struct Part {
 /// are the same): the branch at its center, and its ball with the platform's columns there
 /// (`None` where it could not be enclosed or modelled), keyed by the region's bits. The
 /// entries (about 1.3 kB each) stay where they were first stored; the map holds their indices.
-#[derive(Default)]
 struct Known {
     index: BTreeMap<[u64; 6], u32>,
     entries: Vec<(Rotation3<f64>, Option<Enclosed>)>,
 }
 
 impl Known {
+    /// Room for the regions of most pixels' searches (some 40 next to the singularities), so
+    /// that the entries are seldom moved as they grow.
+    const ROOM: usize = 64;
+
+    fn new() -> Self {
+        Known { index: BTreeMap::new(), entries: Vec::with_capacity(Self::ROOM) }
+    }
+
     fn key(region: &Region) -> [u64; 6] {
         std::array::from_fn(|k| if k < 3 { region.c[k] } else { region.r[k - 3] }.to_bits())
     }
@@ -613,7 +620,7 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
     }
     // The whole box, where the searches start, is the root's region or one that could not be
     // enclosed about the nominal, whose branch is `R0`.
-    let mut known = Known::default();
+    let mut known = Known::new();
     let whole = Region::whole(px.eps());
     let enclosed = if root.region == whole { frame(px, g, &root).map(|v| (root, v)) } else { None };
     known.insert(&whole, (g.r0, enclosed));
