@@ -88,8 +88,8 @@ impl Maximizer for Grid {
 }
 
 /// The grid's samples of a robot other than the Agile Eye, each solved by Newton's method from
-/// the last one's orientation: in the order of the loops, but reversing the inner two on
-/// alternate passes (boustrophedon), so that every sample follows one a grid step away.
+/// the last ones: in the order of the loops, but reversing the inner two on alternate passes
+/// (boustrophedon), so that every sample follows one a grid step away.
 fn continued(nominal: &Nominal, w: [&Vec<Vector3<f64>>; 3], mut best: Best) -> Result<Best, LeftAssemblyMode> {
     let n = w[0].len();
     let snake = |pass: usize, k: usize| if pass.is_multiple_of(2) { k } else { n - 1 - k };
