@@ -127,9 +127,7 @@ impl Closure {
         }
         None
     }
-}
 
-impl Closure {
     /// Newton's method at `w` from `start`, a close prediction of the solution (a
     /// continuation's), with each step's own derivative solved by Cramer's rule. It ends with
     /// the step taken from residuals at most `tolerance`, or with a step shorter than
