@@ -146,7 +146,7 @@ impl Closure {
         for _ in 0..steps {
             let v = self.platform(&r);
             let residual = self.residual(&v, w);
-            let delta = cramer(&std::array::from_fn(|i| v[i].cross(&w[i])), &-residual)?;
+            let delta = cramer(&row_vectors(&v, w), &-residual)?;
             r = turned(&delta, &r);
             if residual.amax() <= tolerance || delta.norm_squared() <= EXACT_STEP * EXACT_STEP {
                 return Some(r);
@@ -158,7 +158,7 @@ impl Closure {
 
 /// A Newton step shorter than this (radians) leaves an error of the order of its square
 /// times the derivative's conditioning: below rounding.
-pub const EXACT_STEP: f64 = 1e-12;
+const EXACT_STEP: f64 = 1e-12;
 
 /// The solution `x` of `A x = b`, `A` with rows `a[i]`, by Cramer's rule:
 /// `x = (b_0 (a_1 x a_2) + b_1 (a_2 x a_0) + b_2 (a_0 x a_1)) / det A`; `None` where that is
@@ -210,6 +210,12 @@ const SMALL_STEP: f64 = 0.0078125;
 #[inline(always)]
 fn rows(v: &[Vector3<f64>; 3], w: &[Vector3<f64>; 3]) -> Matrix3<f64> {
     Matrix3::from_rows(&std::array::from_fn::<_, 3, _>(|i| v[i].cross(&w[i]).transpose()))
+}
+
+/// The rows of [`rows`] as vectors, `v_i x w_i`, for Cramer's rule.
+#[inline(always)]
+fn row_vectors(v: &[Vector3<f64>; 3], w: &[Vector3<f64>; 3]) -> [Vector3<f64>; 3] {
+    std::array::from_fn(|i| v[i].cross(&w[i]))
 }
 
 /// Newton's method on the closure equations of `robot` at joints `q`, from `start`.

@@ -3,7 +3,7 @@
 
 use super::joint_box::BoxLocation;
 use super::method::{Extremum, Maximizer, PixelMax};
-use super::nominal::{LeftAssemblyMode, Nominal, angle_of_tan2_half};
+use super::nominal::{GeneralLegs, LeftAssemblyMode, Nominal, angle_of_tan2_half};
 use nalgebra::{Rotation3, Vector3};
 
 /// Running maximum of the two half-tangents over samples, with the sample's indices.
@@ -72,8 +72,8 @@ impl Maximizer for Grid {
         };
         let (w1, w2, w3) = (axes(0), axes(1), axes(2));
         let mut best = Best::new();
-        if nominal.general.is_some() {
-            return continued(nominal, [&w1, &w2, &w3], best)
+        if let Some(g) = &nominal.general {
+            return continued(nominal, g, [&w1, &w2, &w3], best)
                 .map(|best| best.finish(|k| Self::offset(nominal.eps, k, n), nominal.eps, (n * n * n) as u64));
         }
         for (i, a) in w1.iter().enumerate() {
@@ -90,10 +90,15 @@ impl Maximizer for Grid {
 /// The grid's samples of a robot other than the Agile Eye, each solved by Newton's method from
 /// the last ones: in the order of the loops, but reversing the inner two on alternate passes
 /// (boustrophedon), so that every sample follows one a grid step away.
-fn continued(nominal: &Nominal, w: [&Vec<Vector3<f64>>; 3], mut best: Best) -> Result<Best, LeftAssemblyMode> {
+fn continued(
+    nominal: &Nominal,
+    g: &GeneralLegs,
+    w: [&[Vector3<f64>]; 3],
+    mut best: Best,
+) -> Result<Best, LeftAssemblyMode> {
     let n = w[0].len();
     let snake = |pass: usize, k: usize| if pass.is_multiple_of(2) { k } else { n - 1 - k };
-    let mut last = nominal.general.as_ref().expect("a general robot").r0;
+    let mut last = g.r0;
     for i in 0..n {
         for jj in 0..n {
             let j = snake(i, jj);
@@ -111,7 +116,7 @@ fn continued(nominal: &Nominal, w: [&Vec<Vector3<f64>>; 3], mut best: Best) -> R
                 };
                 let starts = predicted.map(|p| [orthonormalized(&p), last]);
                 let starts = starts.as_ref().map_or(std::slice::from_ref(&last), |s| &s[..]);
-                let (r, m) = nominal.solve_near(&sample, starts).expect("a general robot")?;
+                let (r, m) = nominal.solve_near(g, &sample, starts)?;
                 best.update((m.tan2_half_alpha(), m.tan2_half_beta()), [i, j, k]);
                 (previous, last) = ([Some(last), previous[0]], r);
             }

@@ -139,6 +139,14 @@ impl PoseMeasures {
     }
 }
 
+/// Whether a sample's DK solution counts, with its measures `m` and smallest leg product (or
+/// sine) `min_sine`: within 120 deg of the nominal (`1 + tr >= 1`) and at least
+/// [`SAMPLE_SINGULAR_SINE`] from a leg singularity, neither of them NaN.
+#[inline(always)]
+fn admissible(m: &PoseMeasures, min_sine: f64) -> bool {
+    m.one_plus_trace >= 1.0 && min_sine >= SAMPLE_SINGULAR_SINE
+}
+
 /// An angle from the square of the tangent of its half, `2 atan(sqrt(t2))`.
 #[inline(always)]
 pub(crate) fn angle_of_tan2_half(t2: f64) -> f64 {
@@ -262,7 +270,7 @@ impl Nominal {
             Some(g) => self.solve_general(g, w)?,
         };
         let m = self.measures(&v);
-        if !(m.one_plus_trace >= 1.0) || !(min_sine >= SAMPLE_SINGULAR_SINE) {
+        if !admissible(&m, min_sine) {
             return Err(LeftAssemblyMode);
         }
         Ok((v, m))
@@ -282,28 +290,28 @@ impl Nominal {
         Ok((platform_axes(&r), g.min_product(&self.signs, w, &r)))
     }
 
-    /// [`Nominal::solve`] for a robot other than the Agile Eye, by Newton's method from each of
-    /// `starts` in turn (orientations of samples whose axes are close to `w`: continuation
-    /// along the branch), then from the nominal's, until one converges to a solution in the
-    /// nominal's working mode; with the orientation found. `None` for the Agile Eye.
+    /// [`Nominal::solve`] for a robot other than the Agile Eye (`g`, this nominal's), by
+    /// Newton's method from each of `starts` in turn (orientations of samples whose axes are
+    /// close to `w`: continuation along the branch), then from the nominal's, until one
+    /// converges to a solution in the nominal's working mode; with the orientation found.
     #[inline]
     pub(crate) fn solve_near(
         &self,
+        g: &GeneralLegs,
         w: &[Vector3<f64>; 3],
         starts: &[Rotation3<f64>],
-    ) -> Option<Result<(Rotation3<f64>, PoseMeasures), LeftAssemblyMode>> {
-        let g = self.general.as_ref()?;
+    ) -> Result<(Rotation3<f64>, PoseMeasures), LeftAssemblyMode> {
         let accepted = |r: Rotation3<f64>| {
             let m = self.measures(&platform_axes(&r));
-            (m.one_plus_trace >= 1.0 && g.min_product(&self.signs, w, &r) >= SAMPLE_SINGULAR_SINE).then_some((r, m))
+            admissible(&m, g.min_product(&self.signs, w, &r)).then_some((r, m))
         };
         for start in starts {
             let solved = g.closure.solve_continued(w, start, NEWTON_STEPS, NEWTON_TOLERANCE);
             if let Some(found) = solved.and_then(accepted) {
-                return Some(Ok(found));
+                return Ok(found);
             }
         }
-        Some(g.solve_from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode))
+        g.solve_from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode)
     }
 
     /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).
