@@ -4,7 +4,7 @@
 //! from divan's item counter: one item is one DK + error-pair evaluation.
 
 use divan::counter::ItemsCount;
-use rotacc::agile_eye::WorkingMode;
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::{Corners, Grid, Maximizer, Pixel, Raster, SweepParams, sweep_slice};
 
 fn main() {
@@ -17,7 +17,7 @@ fn params(pixels: usize) -> SweepParams {
         raster: Raster { pixels, theta_max: 90f64.to_radians() },
         eps: 0.01f64.to_radians(),
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     }
 }
 
@@ -37,7 +37,9 @@ const AGILE_EYE_SYMMETRIC: &str = include_str!("../tests/common/agile-eye-symmet
 fn grid_inner_loop_general_path(bencher: divan::Bencher) {
     let mut p = params(61);
     p.sigmas_deg = vec![0];
-    p.robot = std::sync::Arc::new(rotacc::robot::file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric").unwrap());
+    p.mechanism = rotacc::mechanism::Mechanism::new(
+        rotacc::robot::file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric").unwrap(),
+    );
     let evaluations = run(&p, &Grid { samples: 11 });
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Grid { samples: 11 }));
 }
@@ -48,7 +50,9 @@ fn grid_inner_loop_general_path(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 15, sample_size = 1)]
 fn default_sweep_certified_general_path(bencher: divan::Bencher) {
     let mut p = params(181);
-    p.robot = std::sync::Arc::new(rotacc::robot::file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric").unwrap());
+    p.mechanism = rotacc::mechanism::Mechanism::new(
+        rotacc::robot::file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric").unwrap(),
+    );
     let m = rotacc::sweep::Certified::default();
     let evaluations = run(&p, &m);
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &m));
@@ -58,7 +62,7 @@ fn default_sweep_certified_general_path(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn orbita3d_sweep_certified(bencher: divan::Bencher) {
     let mut p = params(181);
-    p.robot = std::sync::Arc::new(rotacc::robot::presets::preset("orbita3d").unwrap());
+    p.mechanism = rotacc::mechanism::Mechanism::new(rotacc::robot::presets::preset("orbita3d").unwrap());
     let m = rotacc::sweep::Certified::default();
     let evaluations = run(&p, &m);
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &m));
@@ -68,7 +72,7 @@ fn orbita3d_sweep_certified(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn orbita3d_sweep_corners(bencher: divan::Bencher) {
     let mut p = params(181);
-    p.robot = std::sync::Arc::new(rotacc::robot::presets::preset("orbita3d").unwrap());
+    p.mechanism = rotacc::mechanism::Mechanism::new(rotacc::robot::presets::preset("orbita3d").unwrap());
     let evaluations = run(&p, &Corners);
     bencher.counter(ItemsCount::new(evaluations)).bench(|| run(&p, &Corners));
 }

@@ -3,8 +3,7 @@
 //! Every validation error is a clap error, so bad input always gives one line on stderr
 //! and exit status 2 before anything is computed or written.
 
-use crate::agile_eye::WorkingMode;
-use crate::robot::Robot;
+use crate::robot::WorkingMode;
 use crate::sweep::Certified;
 use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -55,21 +54,13 @@ impl Cli {
     /// The rules between arguments that clap's attributes cannot state.
     fn check(&self) -> Result<(), clap::Error> {
         let sweep = match &self.command {
-            Some(Command::Measure(m)) => return check_measure(m),
+            Some(Command::Measure(_)) => return Ok(()),
             Some(Command::Pose(_) | Command::Robot(_)) => return Ok(()),
             Some(Command::Sweep(args)) => args,
             None => &self.sweep,
         };
         let elsewhere =
             sweep.spawn || sweep.connect.is_some() || sweep.stdout || sweep.summary.is_some() || sweep.export.is_some();
-        // The comparison and the symmetry checks of `--mode all` are the Agile Eye's.
-        let agile_only = [(sweep.compare, "--compare"), (sweep.mode == Modes::All, "--mode all")];
-        if let Some(robot) = sweep.robot.iter().find(|r| !r.is_agile_eye())
-            && let Some((_, what)) = agile_only.iter().find(|(given, _)| *given)
-        {
-            let message = format!("{what} is available for the Agile Eye only, not for robot {:?}", robot.name);
-            return Err(clap::Error::raw(ErrorKind::ArgumentConflict, message));
-        }
         check_designs(sweep)?;
         if sweep.no_file && !elsewhere {
             let message =
@@ -80,26 +71,11 @@ impl Cli {
     }
 }
 
-/// `measure --eps` compares with the robot's envelope, which is for its own axis of symmetry.
-fn check_measure(m: &MeasureArgs) -> Result<(), clap::Error> {
-    if let (Some(_), Some(axis), Some(robot)) = (m.eps, m.axis, &m.robot) {
-        let a = robot.axis_platform;
-        if (nalgebra::Vector3::from(axis) - a).norm() > 1e-9 {
-            let message = format!(
-                "--eps compares with the envelope of robot {:?} about its own axis of symmetry ({:.6},{:.6},{:.6}): drop --axis or give that one",
-                robot.name, a.x, a.y, a.z
-            );
-            return Err(clap::Error::raw(ErrorKind::ArgumentConflict, message));
-        }
-    }
-    Ok(())
-}
-
 /// At most this many designs side by side.
 pub const MAX_DESIGNS: usize = 4;
 
-/// Several `--robot`: distinct names, at most [`MAX_DESIGNS`], and none of the analyses of one
-/// design alone.
+/// Several `--robot`: at most [`MAX_DESIGNS`], and none of the analyses of one design alone
+/// (their names, read from their files, are checked by `crate::options`).
 fn check_designs(sweep: &SweepArgs) -> Result<(), clap::Error> {
     let robots = &sweep.robot;
     if robots.len() < 2 {
@@ -108,13 +84,6 @@ fn check_designs(sweep: &SweepArgs) -> Result<(), clap::Error> {
     let conflict = |message: String| Err(clap::Error::raw(ErrorKind::ArgumentConflict, message));
     if robots.len() > MAX_DESIGNS {
         return conflict(format!("--robot given {} times: at most {MAX_DESIGNS} designs side by side", robots.len()));
-    }
-    for (k, r) in robots.iter().enumerate() {
-        // Distinct as the recording's subtrees name them.
-        let path = crate::record::design_path(&r.name);
-        if robots[..k].iter().any(|o| crate::record::design_path(&o.name) == path) {
-            return conflict(format!("--robot: two designs are called {:?}; give them distinct names", r.name));
-        }
     }
     let single = [(sweep.compare, "--compare"), (sweep.mode == Modes::All, "--mode all")];
     match single.iter().find(|(given, _)| *given) {
@@ -200,8 +169,8 @@ pub struct MeasureArgs {
     #[arg(value_name = "FILE.csv")]
     pub input: PathBuf,
     /// The robot, for nominals given as joints or T&T angles: a preset's name or a robot file.
-    #[arg(long, value_name = "NAME|FILE", value_parser = |s: &str| parse_robot(s).map(Box::new))]
-    pub robot: Option<Box<Robot>>,
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
     /// Working mode of the direct kinematics of commanded joints.
     #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
     pub mode: WorkingMode,
@@ -243,6 +212,13 @@ pub struct MeasureArgs {
     pub quiet: bool,
 }
 
+/// `url` if it is a viewer's URL (`rerun+http://HOST:PORT/proxy`); for the command line.
+fn check_viewer_url(url: &str) -> Result<String, String> {
+    url.parse::<rerun::external::re_uri::ProxyUri>()
+        .map(|_| url.to_owned())
+        .map_err(|e| format!("not a viewer URL such as rerun+http://127.0.0.1:9876/proxy: {e}"))
+}
+
 fn parse_sequence(s: &str) -> Result<crate::euler::Sequence, String> {
     s.parse().map_err(|e: crate::euler::UnknownSequence| e.to_string())
 }
@@ -277,25 +253,11 @@ pub enum RobotCommand {
 pub struct RobotShowArgs {
     /// A preset's name (`rotacc robot list`) or a robot file (TOML; README, "Describing your
     /// own robot").
-    #[arg(value_name = "NAME|FILE", value_parser = |s: &str| parse_robot(s).map(Box::new))]
-    pub robot: Box<Robot>,
+    #[arg(value_name = "NAME|FILE")]
+    pub robot: String,
     /// One JSON object on stdout instead of the text report.
     #[arg(long)]
     pub json: bool,
-}
-
-/// A preset's name or a robot file's path, loaded and checked.
-pub fn parse_robot(s: &str) -> Result<Robot, String> {
-    if let Some(robot) = crate::robot::presets::preset(s) {
-        return Ok(robot);
-    }
-    let path = std::path::Path::new(s);
-    if !path.exists() {
-        let names: Vec<&str> = crate::robot::presets::PRESETS.iter().map(|(n, _)| *n).collect();
-        return Err(format!("no preset and no file called {s:?} (presets: {})", names.join(", ")));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{s}: cannot read: {e}"))?;
-    crate::robot::file::parse(&text, s).map_err(|e| e.to_string())
 }
 
 /// How to maximise over the joint-error box.
@@ -334,9 +296,8 @@ pub struct SweepArgs {
     /// The robot: a preset's name (`rotacc robot list`) or a robot file (README, "Describing
     /// your own robot").
     /// Given several times, each design is swept and recorded side by side (at most 4).
-    #[arg(long, value_name = "NAME|FILE", default_value = "agile-eye", action = clap::ArgAction::Append,
-          value_parser = |s: &str| parse_robot(s).map(Box::new))]
-    pub robot: Vec<Box<Robot>>,
+    #[arg(long, value_name = "NAME|FILE", default_value = "agile-eye", action = clap::ArgAction::Append)]
+    pub robot: Vec<String>,
     /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
     #[arg(long, default_value_t = Certified::DEFAULT_TOL, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
@@ -375,7 +336,7 @@ pub struct SweepArgs {
     pub spawn: bool,
     /// Also stream to a running Rerun viewer (default rerun+http://127.0.0.1:9876/proxy).
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy",
-          value_parser = crate::record::check_viewer_url)]
+          value_parser = check_viewer_url)]
     pub connect: Option<String>,
     /// Seconds a viewer (--spawn, --connect) may take to answer, to take data or to close
     /// the stream before streaming to it is given up (the other outputs are still written).
@@ -404,8 +365,8 @@ pub struct PoseArgs {
     #[arg(long, default_value = "+++", value_parser = parse_mode, allow_hyphen_values = true)]
     pub mode: WorkingMode,
     /// The robot: a preset's name (`rotacc robot list`) or a robot file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "agile-eye", value_parser = |s: &str| parse_robot(s).map(Box::new))]
-    pub robot: Box<Robot>,
+    #[arg(long, value_name = "NAME|FILE", default_value = "agile-eye")]
+    pub robot: String,
     /// One JSON object on stdout instead of the text report.
     #[arg(long)]
     pub json: bool,
@@ -426,12 +387,9 @@ pub const MAX_TORSION_DEG: i64 = 1_000_000;
 
 /// The smallest joint error accepted, degrees. The closed-form kinematics round to about
 /// 2e-16 rad, so the error pair's relative rounding is about `1.5e-14 deg / eps`, and the
-/// certified bounds hold only while that stays far below their relative margin of 1e-9.
-/// Measured on a 41 x 41 raster at sigma = 0, 60 and 120 deg (certified against an 11^3
-/// grid): the certified upper bound first falls below a sampled value at eps = 1e-5 deg (by
-/// 5e-11), at 40 to 50 pixels per slice at 1e-6 deg (by 1.5e-8); the amplification
-/// alpha_max / eps is 12 to 15 % off at 1e-13 deg. The limit keeps a factor 100 from the
-/// first failure (docs/method.md, section 3.10).
+/// certified bounds hold only while that stays far below their relative margin of 1e-9. The
+/// limit keeps a factor 100 from the joint error at which dense sampling first beats a
+/// certified bound (docs/method.md, section 3.10).
 pub const EPS_MIN_DEG: f64 = 1e-3;
 
 /// The largest joint error accepted, degrees: the largest at which the certified bounds are

@@ -8,7 +8,7 @@
 //! its map. Values are the sweep's own, in degrees and in f64 (the recording's maps are f32).
 //! No I/O of its own: [`ParquetExport`] writes into any writer it is given.
 
-use crate::options::Parameters;
+use crate::sweep::description::Parameters;
 use crate::sweep::{Extremum, Pixel, Slice};
 use arrow_array::builder::{Float64Builder, Int64Builder, StringBuilder};
 use arrow_array::{ArrayRef, RecordBatch};

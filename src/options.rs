@@ -3,9 +3,11 @@
 //! summary and the recording state them (degrees, as given).
 
 use crate::cli::{MethodArg, Modes, SweepArgs};
-use crate::record::ColorScales;
+use crate::input::{InputError, load_robot};
+use crate::mechanism::Mechanism;
+use crate::sweep::description::{ColorScales, Design, Parameters};
+use crate::sweep::designs::design_key;
 use crate::sweep::{Certified, Corners, Grid, Maximizer, Raster, SweepParams};
-use serde::Serialize;
 use std::path::PathBuf;
 
 /// How to maximise over the joint-error box.
@@ -62,111 +64,35 @@ pub struct Outputs {
     pub quiet: bool,
 }
 
-/// The parameters as the summary and the recording state them (degrees, as given).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Parameters {
-    pub sigma_deg: Vec<i64>,
-    pub theta_max_deg: f64,
-    pub pixels: usize,
-    pub eps_deg: f64,
-    pub method: &'static str,
-    /// Grid samples per joint (`grid` only).
-    pub samples: Option<usize>,
-    /// Relative tolerance and per-pixel budget (`certified` only).
-    pub tol: Option<f64>,
-    pub budget: Option<u32>,
-    pub mode: String,
-    /// `--compare`.
-    pub compare: bool,
-    pub threads: usize,
-    /// The robot's name and the FNV-1a hash of its file, 16 hex digits (the first design's,
-    /// where there are several).
-    pub robot: String,
-    pub robot_hash: String,
-    /// Every design, where `--robot` is given several times.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub designs: Vec<Design>,
-}
-
-/// One design of a sweep of several: its robot's name and file hash.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Design {
-    pub name: String,
-    pub hash: String,
-}
-
-impl Parameters {
-    /// The arguments as given, with the method and thread count they resolve to.
-    fn stated(args: &SweepArgs, method: Method, threads: usize) -> Self {
-        let (samples, tol, budget) = match method {
-            Method::Grid { samples } => (Some(samples), None, None),
-            Method::Corners => (None, None, None),
-            Method::Certified { tol, budget } => (None, Some(tol), Some(budget)),
-        };
-        Parameters {
-            sigma_deg: args.sigma.0.clone(),
-            theta_max_deg: args.theta_max,
-            pixels: args.pixels,
-            eps_deg: args.eps,
-            method: method.name(),
-            samples,
-            tol,
-            budget,
-            mode: args.mode.to_string(),
-            compare: args.compare,
-            threads,
-            robot: args.robot[0].name.clone(),
-            robot_hash: format!("{:016x}", args.robot[0].fingerprint),
-            designs: if args.robot.len() > 1 {
-                args.robot
-                    .iter()
-                    .map(|r| Design { name: r.name.clone(), hash: format!("{:016x}", r.fingerprint) })
-                    .collect()
-            } else {
-                Vec::new()
-            },
-        }
-    }
-
-    /// What the recording shows, as the viewer's list of recordings names it: the robot, the
-    /// joint errors, the method and the slices.
-    pub fn recording_name(&self) -> String {
-        let slices = match self.sigma_deg.as_slice() {
-            [one] => format!("σ {one}°"),
-            many => format!("{} slices, σ {}° to {}°", many.len(), many[0], many[many.len() - 1]),
-        };
-        let robot = match self.designs.as_slice() {
-            [] if self.robot == "agile-eye" => "Agile Eye".to_owned(),
-            [] => self.robot.clone(),
-            designs => designs.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(" vs "),
-        };
-        format!("{robot}, ε ±{}°, {}, {slices}", self.eps_deg, self.method)
-    }
-
-    /// A stable id: equal parameters give equal recordings (thread count excluded: results
-    /// do not depend on it).
-    pub fn recording_id(&self) -> String {
-        let mut key = format!(
-            "{:?}|{}|{}|{}|{}|{:?}|{}|{:?}",
-            self.sigma_deg,
-            self.theta_max_deg,
-            self.pixels,
-            self.eps_deg,
-            self.method,
-            self.samples,
-            self.mode,
-            (self.tol, self.budget)
-        );
-        // The Agile Eye's key is the one it had before robots could be chosen.
-        if self.robot != "agile-eye" || !self.designs.is_empty() {
-            key += &format!("|{}|{}", self.robot, self.robot_hash);
-        }
-        for d in &self.designs {
-            key += &format!("|{}|{}", d.name, d.hash);
-        }
-        // FNV-1a, 64 bits: stable across platforms and Rust versions.
-        let hash = key.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
-        format!("rotacc-{hash:016x}")
+/// The arguments as given, with the method and thread count they resolve to.
+fn stated_parameters(args: &SweepArgs, designs: &[Mechanism], method: Method, threads: usize) -> Parameters {
+    let (samples, tol, budget) = match method {
+        Method::Grid { samples } => (Some(samples), None, None),
+        Method::Corners => (None, None, None),
+        Method::Certified { tol, budget } => (None, Some(tol), Some(budget)),
+    };
+    Parameters {
+        sigma_deg: args.sigma.0.clone(),
+        theta_max_deg: args.theta_max,
+        pixels: args.pixels,
+        eps_deg: args.eps,
+        method: method.name(),
+        samples,
+        tol,
+        budget,
+        mode: args.mode.to_string(),
+        compare: args.compare,
+        threads,
+        robot: designs[0].name().to_owned(),
+        robot_hash: format!("{:016x}", designs[0].robot().fingerprint),
+        designs: if designs.len() > 1 {
+            designs
+                .iter()
+                .map(|m| Design { name: m.name().to_owned(), hash: format!("{:016x}", m.robot().fingerprint) })
+                .collect()
+        } else {
+            Vec::new()
+        },
     }
 }
 
@@ -186,19 +112,37 @@ pub struct SweepOptions {
     pub outputs: Outputs,
     pub parameters: Parameters,
     /// Every robot swept, the first that of `sweep`: several are designs side by side.
-    pub designs: Vec<std::sync::Arc<crate::robot::Robot>>,
+    pub designs: Vec<Mechanism>,
 }
 
 impl SweepOptions {
-    /// From the validated arguments (the thread count defaults to rayon's, all cores).
-    pub fn from_cli_arguments(args: &SweepArgs) -> Self {
+    /// From the validated arguments, with their robots read (the thread count defaults to
+    /// rayon's, all cores).
+    ///
+    /// # Errors
+    /// Where a robot cannot be read, two designs share a name, or an analysis asked for needs
+    /// kinematics in closed form that a robot lacks.
+    pub fn from_cli_arguments(args: &SweepArgs) -> Result<Self, InputError> {
+        let robots = args.robot.iter().map(|spec| load_robot(spec)).collect::<Result<Vec<_>, _>>()?;
+        check_designs(&robots)?;
+        let designs: Vec<Mechanism> = robots.into_iter().map(Mechanism::new).collect();
+        // The comparison and the symmetry checks of `--mode all` rest on the closed forms.
+        let closed_form_only = [(args.compare, "--compare"), (args.mode == Modes::All, "--mode all")];
+        if let Some(m) = designs.iter().find(|m| !m.closed_form())
+            && let Some((_, what)) = closed_form_only.iter().find(|(given, _)| *given)
+        {
+            return Err(InputError(format!(
+                "{what} is available for the Agile Eye only, not for robot {:?}",
+                m.name()
+            )));
+        }
         let method = match args.method {
             MethodArg::Grid => Method::Grid { samples: args.samples },
             MethodArg::Corners => Method::Corners,
             MethodArg::Certified => Method::Certified { tol: args.tol, budget: args.budget },
         };
         let threads = args.threads.map_or_else(rayon::current_num_threads, |t| t as usize);
-        let parameters = Parameters::stated(args, method, threads);
+        let parameters = stated_parameters(args, &designs, method, threads);
         let outputs = Outputs {
             recording: (!args.no_file).then(|| args.output.clone()),
             spawn: args.spawn,
@@ -210,15 +154,15 @@ impl SweepOptions {
             export: args.export.clone(),
             quiet: args.quiet,
         };
-        SweepOptions {
+        Ok(SweepOptions {
             sweep: SweepParams {
                 sigmas_deg: args.sigma.0.clone(),
                 raster: Raster { pixels: args.pixels, theta_max: args.theta_max.to_radians() },
                 eps: args.eps.to_radians(),
                 mode: args.mode.main(),
-                robot: std::sync::Arc::new((*args.robot[0]).clone()),
+                mechanism: designs[0].clone(),
             },
-            designs: args.robot.iter().map(|r| std::sync::Arc::new((**r).clone())).collect(),
+            designs,
             method,
             all_modes: args.mode == Modes::All,
             compare: args.compare,
@@ -231,6 +175,17 @@ impl SweepOptions {
             },
             outputs,
             parameters,
+        })
+    }
+}
+
+/// Designs side by side have distinct names, as the recording's subtrees name them.
+fn check_designs(robots: &[crate::robot::Robot]) -> Result<(), InputError> {
+    for (k, r) in robots.iter().enumerate() {
+        let key = design_key(&r.name);
+        if robots[..k].iter().any(|o| design_key(&o.name) == key) {
+            return Err(InputError(format!("--robot: two designs are called {:?}; give them distinct names", r.name)));
         }
     }
+    Ok(())
 }

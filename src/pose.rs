@@ -1,10 +1,7 @@
 //! `rotacc pose`: everything about one platform orientation, as a serialisable report.
 
-use crate::agile_eye::{
-    AssemblyMode, Jacobian, Joints, WorkingMode, direct_kinematics, inverse_kinematics, leg_sines, orientation_from_tt,
-    tt_from_orientation,
-};
-use crate::robot::Robot;
+use crate::mechanism::Mechanism;
+use crate::robot::{AssemblyMode, WorkingMode};
 use crate::tilt_torsion::{TiltTorsion, wrap_pi};
 use nalgebra::Rotation3;
 use serde::Serialize;
@@ -89,59 +86,23 @@ pub fn reduce_degrees(x: f64) -> f64 {
     }
 }
 
-/// One robot's kinematics as the report needs them.
-struct Kinematics<'a> {
-    ik: &'a dyn Fn(&Rotation3<f64>, WorkingMode) -> Option<Joints>,
-    dk: &'a dyn Fn(&Joints) -> Option<Vec<AssemblyMode>>,
-    tt: &'a dyn Fn(&Rotation3<f64>) -> TiltTorsion,
-    leg_sines: &'a dyn Fn(&Rotation3<f64>) -> [f64; 3],
-    jacobian: &'a dyn Fn(&Joints, &Rotation3<f64>) -> Jacobian,
-}
-
 impl PoseReport {
     /// For T&T angles in degrees (stated as given, computed on as reduced by
-    /// [`reduce_degrees`]) and a working mode, on the Agile Eye through its closed forms.
-    pub fn new(tt_deg: [f64; 3], mode: WorkingMode) -> Self {
+    /// [`reduce_degrees`]) and a working mode, through the mechanism's kinematics.
+    pub fn new(mechanism: &Mechanism, tt_deg: [f64; 3], mode: WorkingMode) -> Self {
         let [phi, theta, sigma] = tt_deg.map(reduce_degrees);
-        let r = orientation_from_tt(TiltTorsion::from_degrees(phi, theta, sigma));
-        let kinematics = Kinematics {
-            ik: &|r, m| inverse_kinematics(r, m).ok(),
-            dk: &|q| direct_kinematics(q).ok().map(|s| s.to_vec()),
-            tt: &tt_from_orientation,
-            leg_sines: &leg_sines,
-            jacobian: &Jacobian::new,
-        };
-        PoseReport::of("agile-eye", tt_deg, mode, &r, &kinematics)
-    }
-
-    /// The same report for any robot: through the Agile Eye's closed forms where `robot` is
-    /// the Agile Eye, through the general IK and DK of `crate::robot` elsewhere.
-    pub fn for_robot(robot: &Robot, tt_deg: [f64; 3], mode: WorkingMode) -> Self {
-        if robot.is_agile_eye() {
-            return PoseReport { robot: robot.name.clone(), ..PoseReport::new(tt_deg, mode) };
-        }
-        let [phi, theta, sigma] = tt_deg.map(reduce_degrees);
-        let r = robot.orientation_from_tt(TiltTorsion::from_degrees(phi, theta, sigma));
-        let kinematics = Kinematics {
-            ik: &|r, m| crate::robot::ik::inverse_kinematics(robot, r, m).ok(),
-            dk: &|q| crate::robot::dk::assembly_modes(robot, q).ok(),
-            tt: &|r| robot.tt_from_orientation(r),
-            leg_sines: &|r| robot.leg_sines(r),
-            jacobian: &|q, r| robot.jacobian(q, r),
-        };
-        PoseReport::of(&robot.name, tt_deg, mode, &r, &kinematics)
-    }
-
-    /// The report of orientation `r` of the robot `name` through its kinematics `k`.
-    fn of(name: &str, tt_deg: [f64; 3], mode: WorkingMode, r: &Rotation3<f64>, k: &Kinematics) -> Self {
+        let r = mechanism.orientation_from_tt(TiltTorsion::from_degrees(phi, theta, sigma));
+        let ik = |m| mechanism.inverse_kinematics(&r, m).ok();
         let working_modes = WorkingMode::all()
             .into_iter()
-            .map(|m| ModeJoints { mode: m.to_string(), joints_deg: (k.ik)(r, m).map(degrees) })
+            .map(|m| ModeJoints { mode: m.to_string(), joints_deg: ik(m).map(degrees) })
             .collect();
-        let q = (k.ik)(r, mode);
-        let assembly_modes = q.and_then(|q| (k.dk)(&q)).map(|sols| solutions(&sols, k.tt)).unwrap_or_default();
-        let sines = (k.leg_sines)(r);
-        let jac = q.map(|q| (k.jacobian)(&q, r));
+        let q = ik(mode);
+        let tt = |r: &Rotation3<f64>| mechanism.tt_from_orientation(r);
+        let assembly_modes =
+            q.and_then(|q| mechanism.assembly_modes(&q).ok()).map(|sols| solutions(&sols, &tt)).unwrap_or_default();
+        let sines = mechanism.leg_sines(&r);
+        let jac = q.map(|q| mechanism.jacobian(&q, &r));
         let singularity = Singularity {
             det_a: jac.map(|j| j.det_a()),
             det_b: jac.map(|j| j.det_b()),
@@ -149,10 +110,10 @@ impl PoseReport {
             inverse_condition: jac.map(|j| j.inverse_condition()),
         };
         PoseReport {
-            robot: name.to_owned(),
+            robot: mechanism.name().to_owned(),
             tt_deg,
             mode: mode.to_string(),
-            rotation: rows(r),
+            rotation: rows(&r),
             working_modes,
             assembly_modes,
             singularity,

@@ -10,9 +10,10 @@ use rand::Rng;
 use rotacc::KinematicsError;
 use rotacc::agile_eye::singularity::{Branch, SingularityCurve};
 use rotacc::agile_eye::{
-    Jacobian, WorkingMode, closure_residuals, direct_kinematics, direct_kinematics_in_mode, direct_kinematics_newton,
-    inverse_kinematics, leg_sines, orientation_from_tt, tt_from_orientation, working_mode_of,
+    closure_residuals, direct_kinematics, direct_kinematics_in_mode, direct_kinematics_newton, inverse_kinematics,
+    jacobian, leg_sines, orientation_from_tt, tt_from_orientation, working_mode_of,
 };
+use rotacc::robot::WorkingMode;
 use rotacc::rotation::try_rotation;
 use rotacc::rotation_error::rotation_angle as angle_between;
 use rotacc::tilt_torsion::TiltTorsion;
@@ -130,7 +131,7 @@ fn jacobian_matches_finite_differences() {
     for r in regular_poses(16, 500, 0.05) {
         let mode = WorkingMode::all()[rng.random_range(0..8)];
         let q = inverse_kinematics(&r, mode).unwrap();
-        let jac = Jacobian::new(&q, &r);
+        let jac = jacobian(&q, &r);
         let j = jac.joint_to_angular_velocity().unwrap();
         for i in 0..3 {
             // Central difference of the angular displacement (base frame) for joint i.
@@ -149,7 +150,7 @@ fn jacobian_matches_finite_differences() {
         assert!(jac.inverse_condition() > 0.0 && jac.inverse_condition() <= 1.0 + 1e-12);
     }
     // Home is isotropic: J = -I? Whatever its sign, all singular values are equal.
-    let jac = Jacobian::new(&[0.0; 3], &Rotation3::identity());
+    let jac = jacobian(&[0.0; 3], &Rotation3::identity());
     assert!((jac.inverse_condition() - 1.0).abs() < 1e-12);
 }
 
@@ -177,7 +178,7 @@ fn claim_5_points_of_the_six_curves_are_singular() {
                 q[j] = joint_from_intermediate_axis(j, &base_axis(j).cross(&v[j]).normalize());
             }
             assert!(closure_residuals(&q, &r).iter().all(|f| f.abs() < 1e-9));
-            let jac = Jacobian::new(&q, &r);
+            let jac = jacobian(&q, &r);
             assert!(jac.det_b().abs() < 1e-9 && jac.det_a().abs() < 1e-9, "{} point {k}: {jac:?}", curve.name());
             checked += 1;
         }
@@ -195,7 +196,7 @@ fn random_poses_off_the_curves_are_regular() {
         let s = min3(leg_sines(&r));
         min_seen = min_seen.min(s);
         let q = inverse_kinematics(&r, WorkingMode::HOME).unwrap();
-        let jac = Jacobian::new(&q, &r);
+        let jac = jacobian(&q, &r);
         assert!(jac.det_a().abs() > 0.0);
     }
     assert!(min_seen > 1e-9, "a random pose came within {min_seen:e} of a singularity");

@@ -4,7 +4,7 @@
 mod common;
 
 use rand::Rng;
-use rotacc::agile_eye::WorkingMode;
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::{
     Certified, Grid, Maximizer, Nominal, Pixel, PixelMax, Raster, Slice, SweepParams, nominal_at, sweep_slice,
 };
@@ -15,7 +15,7 @@ fn params(pixels: usize, eps_deg: f64) -> SweepParams {
         raster: Raster { pixels, theta_max: 90f64.to_radians() },
         eps: eps_deg.to_radians(),
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     }
 }
 

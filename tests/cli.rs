@@ -499,12 +499,17 @@ fn random_argument_lists_never_panic_and_errors_are_one_line() {
             }
             Ok(cli) => match &cli.command {
                 Some(Command::Pose(p)) => {
-                    let report = rotacc::pose::PoseReport::for_robot(&p.robot, p.tt, p.mode);
-                    let _ = (report.to_text(), serde_json::to_string(&report).unwrap());
+                    if let Ok(robot) = rotacc::input::load_robot(&p.robot) {
+                        let report =
+                            rotacc::pose::PoseReport::new(&rotacc::mechanism::Mechanism::new(robot), p.tt, p.mode);
+                        let _ = (report.to_text(), serde_json::to_string(&report).unwrap());
+                    }
                 }
                 Some(Command::Robot(r)) => {
-                    if let rotacc::cli::RobotCommand::Show(show) = &r.command {
-                        drop(rotacc::robot::report::RobotReport::new(&show.robot).to_text());
+                    if let rotacc::cli::RobotCommand::Show(show) = &r.command
+                        && let Ok(robot) = rotacc::input::load_robot(&show.robot)
+                    {
+                        drop(rotacc::robot::report::RobotReport::new(&robot).to_text());
                     }
                 }
                 Some(Command::Sweep(s)) => drop(rotacc::options::SweepOptions::from_cli_arguments(s)),
@@ -540,8 +545,8 @@ fn slice_at(eps_deg: f64, sigma_deg: i64, method: &dyn rotacc::sweep::Maximizer)
         sigmas_deg: vec![sigma_deg],
         raster: Raster { pixels: 21, theta_max: 90f64.to_radians() },
         eps: eps_deg.to_radians(),
-        mode: rotacc::agile_eye::WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mode: rotacc::robot::WorkingMode::HOME,
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     };
     sweep_slice(&params, sigma_deg, method, &|_| {}).pixels
 }

@@ -2,7 +2,7 @@
 //! base frame, the error pair does not, and the single angle lies between max(alpha, beta)
 //! and alpha + beta.
 
-use rotacc::agile_eye::WorkingMode;
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::compare::{CompareMax, CompareSlice, compare_slice};
 use rotacc::sweep::{Corners, Pixel, Raster, SweepParams, sweep_slice};
 
@@ -12,7 +12,7 @@ fn params() -> SweepParams {
         raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
         eps: 0.01f64.to_radians(),
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     }
 }
 
@@ -207,7 +207,7 @@ fn the_comparison_calls_the_same_poses_singular_as_the_sweep() {
             let q0 = [0.3 - eps, q2 + offset - s2 * eps, q3 - s3 * eps];
             // The assembly mode nearest the singular pose, and its working mode.
             let Ok(solutions) = direct_kinematics(&q0) else { continue };
-            let nearest = |a: &&rotacc::agile_eye::AssemblyMode| rotation_angle(&a.rotation, &on_curve);
+            let nearest = |a: &&rotacc::robot::AssemblyMode| rotation_angle(&a.rotation, &on_curve);
             let Some(near) = solutions.iter().min_by(|a, b| nearest(a).total_cmp(&nearest(b))) else { continue };
             let Some(mode) = near.mode else { continue };
             let tt = tt_from_orientation(&near.rotation);

@@ -176,7 +176,8 @@ fn commanded_joints_go_through_the_robots_direct_kinematics() {
 fn samples_beyond_the_certified_envelope_are_flagged() {
     // The Agile Eye at three poses: visits whose joints err within 0.9 eps lie inside the
     // certified worst case for eps; visits at three times eps, at every corner, go beyond it.
-    use rotacc::agile_eye::{WorkingMode, direct_kinematics, inverse_kinematics, orientation_from_tt};
+    use rotacc::agile_eye::{direct_kinematics, inverse_kinematics, orientation_from_tt};
+    use rotacc::robot::WorkingMode;
     use rotacc::tilt_torsion::TiltTorsion;
     let eps = 0.1f64.to_radians();
     let mut text = String::from("pose,q1_deg,q2_deg,q3_deg,measured_qw,measured_qx,measured_qy,measured_qz\n");

@@ -5,7 +5,7 @@
 use assert_cmd::Command;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
-use rotacc::agile_eye::WorkingMode;
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::{Grid, Raster, SweepParams, sweep_slice};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -156,7 +156,7 @@ fn map_values_equal_the_engine_output() {
         raster: Raster { pixels: 31, theta_max: 90f64.to_radians() },
         eps: 0.02f64.to_radians(),
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     };
     let alpha = depth_maps(&chunks, "/maps/alpha_max_deg");
     let beta = depth_maps(&chunks, "/maps/beta_max_deg");
@@ -284,7 +284,7 @@ fn compare_recording_has_the_documented_entities() {
 fn all_modes_recording_has_one_map_set_per_mode() {
     let (_dir, _, chunks, _) = recorded_with(&["--mode", "all"]);
     let main = depth_maps(&chunks, "/maps/beta_max_deg");
-    for mode in rotacc::agile_eye::WorkingMode::all() {
+    for mode in rotacc::robot::WorkingMode::all() {
         let entity = rotacc::record::mode_path(mode, "beta_max_deg").to_string();
         let maps = depth_maps(&chunks, &entity);
         assert_eq!(maps.len(), 2, "{entity}");

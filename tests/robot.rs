@@ -6,7 +6,8 @@
 use assert_cmd::Command;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng, rngs::StdRng};
-use rotacc::agile_eye::{self, WorkingMode};
+use rotacc::agile_eye;
+use rotacc::robot::WorkingMode;
 use rotacc::robot::{Robot, dk, file, ik, presets};
 use rotacc::tilt_torsion::TiltTorsion;
 use std::f64::consts::PI;
@@ -49,7 +50,7 @@ fn angle_gap(a: f64, b: f64) -> f64 {
 #[test]
 fn the_agile_eye_preset_is_the_agile_eye() {
     let eye = presets::agile_eye();
-    assert!(eye.is_agile_eye());
+    assert!(rotacc::mechanism::Mechanism::new(eye.clone()).closed_form());
     for i in 0..3 {
         assert_eq!(eye.legs[i].u, agile_eye::base_axis(i));
         assert_eq!(eye.legs[i].w0, agile_eye::intermediate_axis(i, 0.0));
@@ -71,7 +72,7 @@ fn the_agile_eye_preset_is_the_agile_eye() {
     // Any other geometry is not taken for the Agile Eye.
     let mut moved = eye.clone();
     moved.legs[2].w0 = Rotation3::from_axis_angle(&Vector3::z_axis(), 1e-9) * moved.legs[2].w0;
-    assert!(!moved.is_agile_eye());
+    assert!(!rotacc::mechanism::Mechanism::new(moved).closed_form());
 }
 
 #[test]
@@ -119,7 +120,7 @@ const AGILE_EYE_SYMMETRIC: &str = include_str!("common/agile-eye-symmetric.toml"
 fn the_symmetric_form_describes_the_agile_eye() {
     // Same joints at every T&T pose and working mode: the same robot in another base frame.
     let sym = file::parse(AGILE_EYE_SYMMETRIC, "agile-eye-symmetric.toml").unwrap();
-    assert!(!sym.is_agile_eye(), "another base frame");
+    assert!(!rotacc::mechanism::Mechanism::new(sym.clone()).closed_form(), "another base frame");
     let mut rng = StdRng::seed_from_u64(4);
     let (mut worst, mut compared) = (0.0f64, 0);
     while compared < 2000 {
@@ -322,7 +323,6 @@ fn bad_robot_files_get_one_line_naming_the_place_and_exit_2() {
 mod sweeps {
     use super::*;
     use rotacc::sweep::{Grid, Maximizer, Nominal, Pixel, Raster, SweepParams, sweep_slice};
-    use std::sync::Arc;
 
     #[test]
     fn the_general_path_on_the_agile_eye_agrees_with_its_closed_form() {
@@ -400,13 +400,13 @@ mod sweeps {
     }
 
     fn orbita_slice(pixels: usize) -> rotacc::sweep::Slice {
-        let robot = Arc::new(presets::preset("orbita3d").unwrap());
+        let mechanism = rotacc::mechanism::Mechanism::new(presets::preset("orbita3d").unwrap());
         let params = SweepParams {
             sigmas_deg: vec![30],
             raster: Raster { pixels, theta_max: 90f64.to_radians() },
             eps: 0.2f64.to_radians(),
             mode: WorkingMode::HOME,
-            robot,
+            mechanism,
         };
         sweep_slice(&params, 30, &Grid { samples: 3 }, &|_| {})
     }
@@ -460,7 +460,7 @@ mod sweeps {
                 raster: slice.raster,
                 eps: slice.eps,
                 mode: WorkingMode::HOME,
-                robot: Arc::new(robot.clone()),
+                mechanism: rotacc::mechanism::Mechanism::new(robot.clone()),
             };
             sweep_slice(&params, 120, &Grid { samples: 3 }, &|_| {})
         };
@@ -751,7 +751,6 @@ mod certified {
     use super::*;
     use rotacc::rotation_error::SymmetryAxis;
     use rotacc::sweep::{Certified, Pixel, Raster, Status, SweepParams, sweep_slice};
-    use std::sync::Arc;
 
     /// The README's symmetric example, which has parallel singularities inside its disc.
     const MY_WRIST: &str = "name = \"my-wrist\"\n[symmetric]\nalpha1_deg = 60\nalpha2_deg = 90\n\
@@ -770,7 +769,7 @@ mod certified {
             raster: Raster { pixels: 61, theta_max: 90f64.to_radians() },
             eps,
             mode: WorkingMode::HOME,
-            robot: Arc::new(robot.clone()),
+            mechanism: rotacc::mechanism::Mechanism::new(robot.clone()),
         };
         let slice = sweep_slice(&params, 90, &Certified::default(), &|_| {});
         let mut witnesses = 0;
@@ -837,7 +836,7 @@ mod certified {
                 raster: Raster { pixels: 31, theta_max: 80f64.to_radians() },
                 eps,
                 mode: WorkingMode::HOME,
-                robot: Arc::new(robot.clone()),
+                mechanism: rotacc::mechanism::Mechanism::new(robot.clone()),
             };
             let slice = sweep_slice(&params, sigma, &Certified::default(), &|_| {});
             let axis = SymmetryAxis::new(robot.axis_platform).unwrap();
@@ -918,7 +917,7 @@ fn another_robots_certified_slices_are_bitwise_identical_for_one_and_two_threads
         raster: Raster { pixels: 25, theta_max: 80f64.to_radians() },
         eps: 0.3f64.to_radians(),
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(presets::preset("orbita3d").unwrap()),
+        mechanism: rotacc::mechanism::Mechanism::new(presets::preset("orbita3d").unwrap()),
     };
     let on = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -954,7 +953,7 @@ fn bai_2009_has_the_eight_solutions_of_its_example() {
     let mut matched = [false; 8];
     let mut letter_sign: [Option<(char, f64)>; 3] = [None; 3];
     for (label, v) in example {
-        let gap = |s: &agile_eye::dk::AssemblyMode| {
+        let gap = |s: &rotacc::robot::AssemblyMode| {
             let axes = robot.platform_axes(&s.rotation);
             (0..3)
                 .flat_map(|i| (0..3).map(move |k| (i, k)))

@@ -1,7 +1,8 @@
 //! The sweep engine: pixels against an independent slow path, corners vs grid, the raster
 //! mapping, and thread-count invariance.
 
-use rotacc::agile_eye::{WorkingMode, camera_axis, direct_kinematics_newton, inverse_kinematics, orientation_from_tt};
+use rotacc::agile_eye::{camera_axis, direct_kinematics_newton, inverse_kinematics, orientation_from_tt};
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::{BoxLocation, Corners, Grid, Maximizer, Pixel, Raster, SweepParams, sweep_slice};
 use rotacc::tilt_torsion::TiltTorsion;
 
@@ -11,7 +12,7 @@ fn params(pixels: usize, eps_deg: f64, mode: WorkingMode) -> SweepParams {
         raster: Raster { pixels, theta_max: 90f64.to_radians() },
         eps: eps_deg.to_radians(),
         mode,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     }
 }
 

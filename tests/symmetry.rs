@@ -2,7 +2,7 @@
 //! in phi with period 120 deg, and mirror images of each other between the slices sigma and
 //! 240 deg - sigma (so symmetric only at sigma = 120 deg).
 
-use rotacc::agile_eye::WorkingMode;
+use rotacc::robot::WorkingMode;
 use rotacc::sweep::symmetry::check;
 use rotacc::sweep::{Corners, Grid};
 
@@ -66,7 +66,7 @@ fn every_working_mode_sweeps_the_main_map() {
         raster,
         eps,
         mode: WorkingMode::HOME,
-        robot: std::sync::Arc::new(rotacc::robot::presets::agile_eye().clone()),
+        mechanism: rotacc::mechanism::Mechanism::new(rotacc::robot::presets::agile_eye().clone()),
     };
     let main = sweep_slice(&params, 45, &Corners, &|_| {});
     let m = sweep_modes(&params, &main, &Corners);

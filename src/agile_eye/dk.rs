@@ -13,22 +13,14 @@
 //! mode of a nominal pose in working mode `m` is the one whose signs
 //! `sign(w_i . (u_i x v_i))` equal `m`.
 
-use super::{Joints, WorkingMode, intermediate_axes, platform_axes, rotation_from_platform_axes, working_mode_of};
+use super::{intermediate_axes, platform_axes, rotation_from_platform_axes, working_mode_of};
 use crate::error::KinematicsError;
+use crate::robot::{AssemblyMode, Joints, WorkingMode};
 use nalgebra::{Rotation3, Vector3};
 
 /// Below this the closed form has no well-defined non-trivial root (`|c|`) or `v1` (`|v3 x w1|`):
 /// the input is at a singularity, where the direct kinematics has a continuum of solutions.
 pub const DK_DEGENERATE: f64 = 1e-12;
-
-/// One solution of the direct kinematics.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AssemblyMode {
-    /// Platform orientation (platform to base).
-    pub rotation: Rotation3<f64>,
-    /// The working mode it lies in; `None` if some leg is exactly singular.
-    pub mode: Option<WorkingMode>,
-}
 
 /// The non-trivial root direction `c` (unnormalised) for intermediate axes `w`.
 ///
@@ -146,7 +138,8 @@ fn legs_1_and_3_matched(w: &[Vector3<f64>; 3], signs: &[f64; 3]) -> Option<([Vec
 /// The four non-trivial solutions for joints `q`, each with its working mode.
 ///
 /// ```
-/// use rotacc::agile_eye::{direct_kinematics, WorkingMode};
+/// use rotacc::agile_eye::direct_kinematics;
+/// use rotacc::robot::WorkingMode;
 /// let sols = direct_kinematics(&[0.1, -0.2, 0.3]).unwrap();
 /// let modes: Vec<_> = sols.iter().map(|s| s.mode.unwrap()).collect();
 /// // Four distinct working modes, with one sign product.
@@ -176,7 +169,8 @@ pub fn direct_kinematics(q: &Joints) -> Result<[AssemblyMode; 4], KinematicsErro
 /// The assembly mode of `q` that lies in working mode `mode`.
 ///
 /// ```
-/// use rotacc::agile_eye::{direct_kinematics_in_mode, inverse_kinematics, WorkingMode};
+/// use rotacc::agile_eye::{direct_kinematics_in_mode, inverse_kinematics};
+/// use rotacc::robot::WorkingMode;
 /// use nalgebra::Rotation3;
 /// use approx::assert_relative_eq;
 /// let r = Rotation3::from_euler_angles(0.2, -0.1, 0.4);

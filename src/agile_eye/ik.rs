@@ -1,7 +1,8 @@
 //! Inverse kinematics: `w_i = eps_i (u_i x v_i) / |u_i x v_i|`, one solution per working mode.
 
-use super::{Joints, WorkingMode, base_axis, joint_from_intermediate_axis, platform_axes};
+use super::{base_axis, joint_from_intermediate_axis, platform_axes};
 use crate::error::KinematicsError;
+use crate::robot::{Joints, WorkingMode};
 use nalgebra::{Rotation3, Vector3};
 
 /// Below this `|u_i x v_i|` leg `i` is taken as serially singular: its joint angle is
@@ -11,7 +12,8 @@ pub const LEG_SINGULAR_SINE: f64 = 1e-12;
 /// The joint angles that put the platform at `r` in working mode `mode`, in `(-pi, pi]`.
 ///
 /// ```
-/// use rotacc::agile_eye::{inverse_kinematics, WorkingMode};
+/// use rotacc::agile_eye::inverse_kinematics;
+/// use rotacc::robot::WorkingMode;
 /// use nalgebra::Rotation3;
 /// let q = inverse_kinematics(&Rotation3::identity(), WorkingMode::HOME).unwrap();
 /// assert_eq!(q, [0.0, 0.0, 0.0]);

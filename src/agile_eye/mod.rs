@@ -13,22 +13,18 @@
 pub mod dk;
 pub mod ik;
 pub mod jacobian;
-pub mod mode;
 pub mod singularity;
 
-pub use dk::{AssemblyMode, direct_kinematics, direct_kinematics_in_mode, direct_kinematics_newton};
+pub use dk::{direct_kinematics, direct_kinematics_in_mode, direct_kinematics_newton};
 pub use ik::inverse_kinematics;
-pub use jacobian::Jacobian;
-pub use mode::WorkingMode;
+pub use jacobian::jacobian;
 
+use crate::robot::{Joints, WorkingMode};
 use crate::rotation::rot_z;
 use crate::rotation_error::SymmetryAxis;
 use crate::tilt_torsion::TiltTorsion;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::f64::consts::FRAC_PI_3;
-
-/// Actuated joint angles `(q1, q2, q3)`, radians.
-pub type Joints = [f64; 3];
 
 /// The torsion offset `sigma0 = 60 deg` that puts home at T&T `(0, 0, 60 deg)`.
 pub const SIGMA0: f64 = FRAC_PI_3;

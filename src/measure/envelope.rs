@@ -3,9 +3,9 @@
 //! at the pose's nominal orientation in the working mode. A sample beyond it is not explained
 //! by joint errors of that size: a calibration problem, or a larger error source.
 
-use crate::agile_eye::WorkingMode;
-use crate::robot::Robot;
-use crate::sweep::{Certified, Maximizer, Nominal, Status};
+use crate::mechanism::Mechanism;
+use crate::robot::WorkingMode;
+use crate::sweep::{Certified, Maximizer, Status};
 use nalgebra::Rotation3;
 use serde::Serialize;
 
@@ -31,15 +31,11 @@ pub struct EnvelopeFigures {
 impl Envelope {
     /// The certified worst case of `robot` at nominal orientation `r0` in `mode` for joint
     /// errors within `eps` (radians).
-    pub fn at(robot: &Robot, mode: WorkingMode, eps: f64, r0: &Rotation3<f64>) -> Self {
-        let nominal = if robot.is_agile_eye() {
-            Nominal::new(r0, eps, mode.signs(), &robot.axis_platform).ok_or("singular")
-        } else {
-            Nominal::of_robot(robot, r0, eps, mode.signs()).map_err(|e| match e {
-                crate::sweep::nominal::NoNominal::Unreachable => "unreachable",
-                crate::sweep::nominal::NoNominal::Singular => "singular",
-            })
-        };
+    pub fn at(mechanism: &Mechanism, mode: WorkingMode, eps: f64, r0: &Rotation3<f64>) -> Self {
+        let nominal = mechanism.nominal(r0, eps, mode.signs()).map_err(|e| match e {
+            crate::sweep::nominal::NoNominal::Unreachable => "unreachable",
+            crate::sweep::nominal::NoNominal::Singular => "singular",
+        });
         let unbounded = |status| Envelope { alpha: f64::INFINITY, beta: f64::INFINITY, status };
         let nominal = match nominal {
             Ok(n) => n,

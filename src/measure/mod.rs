@@ -21,9 +21,9 @@ mod results;
 pub use registration::{Register, Registration, RegistrationError};
 pub use results::{Report, SampleResult};
 
-use crate::agile_eye::WorkingMode;
 use crate::euler::Sequence;
-use crate::robot::Robot;
+use crate::mechanism::Mechanism;
+use crate::robot::WorkingMode;
 use crate::tilt_torsion::TiltTorsion;
 use csv::{InputError, MeasuredColumns, NominalColumns, Row, Rows};
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
@@ -50,7 +50,7 @@ pub struct MeasureOptions {
     pub euler: Option<Sequence>,
     pub radians: bool,
     /// The robot (for joints and T&T nominals, and the envelope) and its working mode.
-    pub robot: Option<std::sync::Arc<Robot>>,
+    pub robot: Option<Mechanism>,
     pub mode: WorkingMode,
     /// The convention of ISO 9283's per-angle figures.
     pub iso: Sequence,
@@ -151,7 +151,7 @@ impl<'o, R: BufRead> Samples<'o, R> {
             NominalColumns::TiltTorsion(_) => {
                 let robot = self.options.robot.as_ref().expect("checked at open");
                 let [phi, theta, sigma] = [0, 1, 2].map(|k| row.nominal[k].to_radians());
-                (robot.orientation_from_tt(TiltTorsion::new(phi, theta, sigma)), false)
+                (robot.robot().orientation_from_tt(TiltTorsion::new(phi, theta, sigma)), false)
             }
             NominalColumns::Joints(_) => (self.nominal_of_joints(row, nominal_at)?, false),
         };
@@ -178,12 +178,10 @@ impl<'o, R: BufRead> Samples<'o, R> {
         let robot = self.options.robot.as_ref().expect("checked at open");
         let q = [0, 1, 2].map(|k| row.nominal[k].to_radians());
         let mode = self.options.mode;
-        let solutions: Vec<(Rotation3<f64>, Option<WorkingMode>)> = if robot.is_agile_eye() {
-            crate::agile_eye::direct_kinematics(&q).map(|s| s.iter().map(|a| (a.rotation, a.mode)).collect())
-        } else {
-            crate::robot::dk::assembly_modes(robot, &q).map(|s| s.iter().map(|a| (a.rotation, a.mode)).collect())
-        }
-        .map_err(|e| self.rows.row_error(row, column, format!("the joints have no direct kinematics: {e}")))?;
+        let solutions: Vec<(Rotation3<f64>, Option<WorkingMode>)> = robot
+            .assembly_modes(&q)
+            .map(|s| s.iter().map(|a| (a.rotation, a.mode)).collect())
+            .map_err(|e| self.rows.row_error(row, column, format!("the joints have no direct kinematics: {e}")))?;
         let in_mode: Vec<Rotation3<f64>> = solutions.iter().filter(|s| s.1 == Some(mode)).map(|s| s.0).collect();
         match in_mode[..] {
             [r] => {

@@ -162,31 +162,8 @@ struct PoseSums {
     iso_instrument: [f64; 3],
 }
 
-/// FNV-1a (64 bits): pose identifiers are short strings, hashed once or twice per sample, for
-/// which SipHash's resistance to chosen keys buys nothing and costs several times as much.
-#[derive(Clone, Copy)]
-pub(crate) struct Fnv(u64);
-
-impl Default for Fnv {
-    fn default() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl std::hash::Hasher for Fnv {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-}
-
 /// Pose identifiers to their indices.
-pub(crate) type PoseIndex = HashMap<String, usize, std::hash::BuildHasherDefault<Fnv>>;
+pub(crate) type PoseIndex = HashMap<String, usize, std::hash::BuildHasherDefault<crate::fnv::Fnv>>;
 
 /// The first pass: the poses in the order first seen, with each one's first nominal and the
 /// sum of its measurements (so that its mean registered orientation,

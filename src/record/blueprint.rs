@@ -2,8 +2,8 @@
 
 use super::TIMELINE;
 use super::maps::mode_path;
-use crate::agile_eye::WorkingMode;
 use crate::euler::Convention;
+use crate::robot::WorkingMode;
 use rerun::blueprint::components::PlayState;
 use rerun::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel,

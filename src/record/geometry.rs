@@ -3,7 +3,8 @@
 //! No Rerun types here, so that it can be tested alone.
 
 use crate::agile_eye::singularity::SingularityCurve;
-use crate::agile_eye::{Joints, base_axis, intermediate_axes, platform_axes};
+use crate::mechanism::Mechanism;
+use crate::robot::Joints;
 use crate::sweep::Raster;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
@@ -60,21 +61,28 @@ pub fn cross(p: [f32; 2], s: f32) -> [Strip2; 2] {
     [vec![[p[0] - s, p[1] - s], [p[0] + s, p[1] + s]], vec![[p[0] - s, p[1] + s], [p[0] + s, p[1] - s]]]
 }
 
-/// The singular points of the slice `sigma` inside the disc: `(curve, image position)`.
-pub fn slice_crosses(raster: &Raster, sigma: f64) -> Vec<(SingularityCurve, [f32; 2])> {
-    SingularityCurve::all()
-        .into_iter()
+/// The points where the slice `sigma` meets `curves`, inside the disc: `(curve, image position)`.
+pub fn slice_crosses(curves: &[SingularityCurve], raster: &Raster, sigma: f64) -> Vec<(SingularityCurve, [f32; 2])> {
+    curves
+        .iter()
+        .copied()
         .filter_map(|c| c.slice_point(sigma).map(|tt| (c, tt)))
         .filter(|(_, tt)| tt.theta <= raster.theta_max)
         .map(|(c, tt)| (c, to_image(raster, tt.phi, tt.theta)))
         .collect()
 }
 
-/// The curves lying whole in the slice `sigma`, clipped to the disc and cut into dashes of
+/// Those of `curves` lying whole in the slice `sigma`, clipped to the disc and cut into dashes of
 /// `dash` samples (the paper draws them dotted).
-pub fn slice_curves(raster: &Raster, sigma: f64, dash: usize) -> Vec<(SingularityCurve, Vec<Strip2>)> {
-    SingularityCurve::all()
-        .into_iter()
+pub fn slice_curves(
+    curves: &[SingularityCurve],
+    raster: &Raster,
+    sigma: f64,
+    dash: usize,
+) -> Vec<(SingularityCurve, Vec<Strip2>)> {
+    curves
+        .iter()
+        .copied()
         .filter(|c| c.lies_in_slice(sigma))
         .map(|c| {
             let mut dashes = Vec::new();
@@ -108,10 +116,11 @@ pub fn tt_space_point(phi: f64, theta: f64, sigma: f64) -> [f32; 3] {
     [(t * phi.cos()) as f32, (t * phi.sin()) as f32, s as f32]
 }
 
-/// The six curves in T&T space, for theta up to 180 deg.
-pub fn tt_space_curves() -> Vec<(SingularityCurve, Strip3)> {
-    SingularityCurve::all()
-        .into_iter()
+/// `curves` in T&T space, for theta up to 180 deg.
+pub fn tt_space_curves(curves: &[SingularityCurve]) -> Vec<(SingularityCurve, Strip3)> {
+    curves
+        .iter()
+        .copied()
         .map(|c| {
             let pts = c.sample(721);
             let strip = match c.branch {
@@ -181,35 +190,15 @@ fn f32s(v: &Vector3<f64>) -> [f32; 3] {
 }
 
 impl RobotDrawing {
-    /// The drawing of `robot` in configuration `(q, r)`: the Agile Eye through its own
-    /// functions ([`RobotDrawing::new`]), any other from its geometry.
-    pub fn of(robot: &crate::robot::Robot, q: &Joints, r: &Rotation3<f64>) -> Self {
-        if robot.is_agile_eye() {
-            return RobotDrawing::new(q, r);
-        }
-        let (w, v) = (robot.intermediate_axes(q), robot.platform_axes(r));
-        let u: [Vector3<f64>; 3] = std::array::from_fn(|i| robot.legs[i].u);
+    /// The drawing of `mechanism` in configuration `(q, r)`.
+    pub fn of(mechanism: &Mechanism, q: &Joints, r: &Rotation3<f64>) -> Self {
+        let (u, w, v) = (mechanism.base_axes(), mechanism.intermediate_axes(q), mechanism.platform_axes(r));
         RobotDrawing {
             actuators: u.map(|u| vec![[0.0; 3], f32s(&(u * 1.25))]),
             proximal: [0, 1, 2].map(|i| arc(&u[i], &w[i], PROXIMAL_RADIUS, 24)),
             distal: [0, 1, 2].map(|i| arc(&w[i], &v[i], DISTAL_RADIUS, 24)),
             platform: [0, 1, 2, 0].iter().map(|&i| f32s(&(v[i] * DISTAL_RADIUS))).collect(),
-            camera: f32s(&(robot.axis_at(r) * 1.4)),
-        }
-    }
-
-    /// The drawing of the Agile Eye in configuration `(q, r)`.
-    pub fn new(q: &Joints, r: &Rotation3<f64>) -> Self {
-        let w = intermediate_axes(q);
-        let v = platform_axes(r);
-        let u = [0, 1, 2].map(base_axis);
-        let d = r * Vector3::new(1.0, 1.0, 1.0).normalize();
-        RobotDrawing {
-            actuators: u.map(|u| vec![[0.0; 3], f32s(&(u * 1.25))]),
-            proximal: [0, 1, 2].map(|i| arc(&u[i], &w[i], PROXIMAL_RADIUS, 24)),
-            distal: [0, 1, 2].map(|i| arc(&w[i], &v[i], DISTAL_RADIUS, 24)),
-            platform: [0, 1, 2, 0].iter().map(|&i| f32s(&(v[i] * DISTAL_RADIUS))).collect(),
-            camera: f32s(&(d * 1.4)),
+            camera: f32s(&(mechanism.axis_at(r) * 1.4)),
         }
     }
 }
@@ -220,7 +209,7 @@ mod tests {
 
     #[test]
     fn the_curves_in_tt_space_stay_within_a_half_turn_of_tilt() {
-        for (curve, strip) in tt_space_curves() {
+        for (curve, strip) in tt_space_curves(&SingularityCurve::all()) {
             assert!(strip.len() > 100, "{}", curve.name());
             for p in &strip {
                 let radius = (p[0] as f64).hypot(p[1] as f64);
@@ -235,7 +224,8 @@ mod tests {
     #[test]
     fn the_slice_at_120_deg_draws_the_minus_curves_inside_the_disc() {
         let raster = Raster { pixels: 181, theta_max: 90f64.to_radians() };
-        let curves = slice_curves(&raster, 120f64.to_radians(), 6);
+        let all = SingularityCurve::all();
+        let curves = slice_curves(&all, &raster, 120f64.to_radians(), 6);
         assert_eq!(curves.len(), 3);
         for (_, dashes) in &curves {
             assert!(dashes.len() > 10);
@@ -244,6 +234,6 @@ mod tests {
                 assert!(x.hypot(y) <= 90.5 + 1e-3, "{p:?} outside the disc");
             }
         }
-        assert!(slice_curves(&raster, 0.0, 6).is_empty());
+        assert!(slice_curves(&all, &raster, 0.0, 6).is_empty());
     }
 }

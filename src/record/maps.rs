@@ -1,7 +1,7 @@
 //! The maps of a slice as images: `maps/*` and `modes/*`.
 
 use super::{At, CLASS_CORNER, ColorScales, RecordError, Recording, colors};
-use crate::agile_eye::WorkingMode;
+use crate::robot::WorkingMode;
 use crate::sweep::modes::ModeMaps;
 use crate::sweep::{Pixel, Slice, Status};
 

@@ -30,12 +30,14 @@ mod viewer;
 pub use blueprint::Contents;
 pub use maps::mode_path;
 pub use notes::{about_markdown, compare_markdown, modes_markdown, slice_markdown};
-pub use sinks::{Closed, RecordError, Recording, Sinks, check_viewer_url};
+pub use sinks::{Closed, RecordError, Recording, Sinks};
 
 use sinks::At;
 
-use crate::options::Parameters;
+use crate::mechanism::Mechanism;
 use crate::sweep::compare::{CompareSlice, CompareSummary};
+pub use crate::sweep::description::ColorScales;
+use crate::sweep::description::Parameters;
 use crate::sweep::modes::ModesSlice;
 use crate::sweep::worst_pose::WorstPose;
 use crate::sweep::{Raster, Slice, SliceStats};
@@ -49,17 +51,6 @@ pub const SAMPLE_TIMELINE: &str = "sample";
 
 /// Class ids of the argmax maps.
 pub const CLASS_CORNER: u8 = 1;
-
-/// The colour scales of the maps, the same on every slice.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ColorScales {
-    /// Upper end of the range shared by the maps in degrees (alpha, beta, the comparison's).
-    pub color_max_deg: f64,
-    /// Upper end of the shared amplification range.
-    pub amplification_max: f64,
-    /// Upper end of the gap maps' range (the certifying method's tolerance); `None`: no gap maps.
-    pub gap_max: Option<f64>,
-}
 
 /// The colours of the drawing.
 mod colors {
@@ -85,18 +76,18 @@ pub fn log_static_scene(
     parameters: &Parameters,
     raster: &Raster,
     scales: &ColorScales,
-    robots: &[&crate::robot::Robot],
+    robots: &[&Mechanism],
 ) -> Result<(), RecordError> {
     properties::log_properties(rec, parameters)?;
     overlays::log_polar_frame(rec, raster)?;
-    overlays::log_legend(rec, raster, scales, robots.iter().any(|r| !r.is_agile_eye()))?;
+    overlays::log_legend(rec, raster, scales, robots.iter().any(|m| !m.reaches_every_orientation()))?;
     for robot in robots {
         rec.in_scope(design_scope(robots, robot).as_deref(), || {
             // The argmax maps' classes, beside them (an annotation context holds below its path).
             maps::log_argmax_classes(rec)?;
-            // The singular curves are the Agile Eye's closed forms (docs/conventions.md).
-            if robot.is_agile_eye() {
-                singularities::log_tt_space_curves(rec)?;
+            // Singularity curves known in closed form (docs/conventions.md), whole in T&T space.
+            if let Some(curves) = robot.singularity_curves() {
+                singularities::log_tt_space_curves(rec, &curves)?;
             }
             robot::log_home(rec, robot)
         })?;
@@ -104,8 +95,8 @@ pub fn log_static_scene(
     notes::log_about(rec, &about_markdown(parameters, raster, scales, robots))?;
     for robot in robots {
         rec.in_scope(design_scope(robots, robot).as_deref(), || {
-            let design = (robots.len() > 1).then_some(robot.name.as_str());
-            stats::log_series_names(rec, scales.gap_max.is_some(), !robot.is_agile_eye(), design)
+            let design = (robots.len() > 1).then_some(robot.name());
+            stats::log_series_names(rec, scales.gap_max.is_some(), !robot.reaches_every_orientation(), design)
         })?;
     }
     Ok(())
@@ -113,16 +104,13 @@ pub fn log_static_scene(
 
 /// The subtree of `robot`'s entities where `robots` are several designs side by side,
 /// `designs/<name>` ([`design_path`]); `None` (the root) for a single robot.
-pub fn design_scope(robots: &[&crate::robot::Robot], robot: &crate::robot::Robot) -> Option<String> {
-    (robots.len() > 1).then(|| design_path(&robot.name))
+pub fn design_scope(robots: &[&Mechanism], robot: &Mechanism) -> Option<String> {
+    (robots.len() > 1).then(|| design_path(robot.name()))
 }
 
-/// `designs/<name>`, the name with every character other than a letter, a digit, `-` and `_`
-/// replaced by `_`.
+/// `designs/<key>`, the design's key ([`crate::sweep::designs::design_key`]).
 pub fn design_path(name: &str) -> String {
-    let clean: String =
-        name.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-    format!("designs/{clean}")
+    format!("designs/{}", crate::sweep::designs::design_key(name))
 }
 
 /// Everything of one slice, at its time: maps, singularities, the worst pose (if any),
@@ -133,16 +121,16 @@ pub fn log_slice(
     slice: &Slice,
     stats: &SliceStats,
     worst: Option<&WorstPose>,
-    robot: &crate::robot::Robot,
+    robot: &Mechanism,
     found: Option<&crate::robot::singularity::SliceSingularities>,
 ) -> Result<(), RecordError> {
     let at = At::Slice(slice.sigma_deg);
     maps::log_maps(rec, at, scales, slice)?;
     overlays::log_slice_title(rec, at, &slice.raster, slice.sigma_deg)?;
-    match found {
-        Some(found) => singularities::log_robot_slice(rec, at, slice, found)?,
-        None if robot.is_agile_eye() => singularities::log_slice(rec, at, slice)?,
-        None => {}
+    match (found, robot.singularity_curves()) {
+        (Some(found), _) => singularities::log_robot_slice(rec, at, slice, found)?,
+        (None, Some(curves)) => singularities::log_slice(rec, at, slice, &curves)?,
+        (None, None) => {}
     }
     if let Some(pose) = worst {
         robot::log_worst_pose(rec, at, pose, robot)?;

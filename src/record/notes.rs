@@ -3,9 +3,9 @@
 
 use super::{At, ColorScales, RecordError, Recording};
 use crate::euler::Convention;
-use crate::options::Parameters;
-use crate::robot::Robot;
+use crate::mechanism::Mechanism;
 use crate::sweep::compare::CompareSummary;
+use crate::sweep::description::Parameters;
 use crate::sweep::modes::ModesSlice;
 use crate::sweep::stats::Worst;
 use crate::sweep::{Raster, SliceStats};
@@ -45,9 +45,9 @@ pub fn parameters_markdown(p: &Parameters) -> String {
 }
 
 /// The markdown note on what the recording shows.
-pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorScales, robots: &[&Robot]) -> String {
-    // Several designs: each in its subtree, the text of the first that is not the Agile Eye.
-    let robot = robots.iter().find(|r| !r.is_agile_eye()).unwrap_or(&robots[0]);
+pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorScales, robots: &[&Mechanism]) -> String {
+    // Several designs: each in its subtree, the text of the first whose singularities are traced.
+    let mechanism = robots.iter().find(|m| m.singularity_curves().is_none()).unwrap_or(&robots[0]);
     let p = raster.pixels;
     let certified = match (parameters.tol, scales.gap_max) {
         (Some(tol), Some(gap_max)) => format!(
@@ -61,7 +61,7 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
         ),
         _ => String::new(),
     };
-    let (title, axis, singularities) = if robot.is_agile_eye() {
+    let (title, axis, singularities) = if mechanism.singularity_curves().is_some() {
         (
             "the Agile Eye".to_owned(),
             "(1,1,1)/√3".to_owned(),
@@ -70,12 +70,12 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
                 .to_owned(),
         )
     } else {
-        let a = robot.axis_platform;
-        let names: Vec<&str> = robots.iter().map(|r| r.name.as_str()).collect();
+        let a = mechanism.axis_platform();
+        let names: Vec<&str> = robots.iter().map(|m| m.name()).collect();
         let (title, axis) = if robots.len() > 1 {
             (format!("designs {} side by side", names.join(", ")), "(each design's own)".to_owned())
         } else {
-            (format!("robot {}", robot.name), format!("({:.4}, {:.4}, {:.4}) of the platform", a.x, a.y, a.z))
+            (format!("robot {}", mechanism.name()), format!("({:.4}, {:.4}, {:.4}) of the platform", a.x, a.y, a.z))
         };
         (
             title,

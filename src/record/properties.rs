@@ -1,7 +1,7 @@
 //! The recording's properties: its name and the parameters as stated.
 
 use super::{At, RecordError, Recording};
-use crate::options::Parameters;
+use crate::sweep::description::Parameters;
 use rerun::EntityPath;
 
 /// The recording's name (`__properties`, which the viewer lists it by), and the parameters as

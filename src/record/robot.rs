@@ -2,11 +2,11 @@
 
 use super::geometry::RobotDrawing;
 use super::{At, RecordError, Recording, colors};
-use crate::robot::Robot;
+use crate::mechanism::Mechanism;
 use crate::sweep::worst_pose::{Configuration, WorstPose};
 
 /// `home/robot/*` and `robot/actuators`: the actuators in both views, the robot at home (q = 0).
-pub(super) fn log_home(rec: &Recording, robot: &Robot) -> Result<(), RecordError> {
+pub(super) fn log_home(rec: &Recording, robot: &Mechanism) -> Result<(), RecordError> {
     let home = RobotDrawing::of(robot, &[0.0; 3], &nalgebra::Rotation3::identity());
     log_actuators(rec, "home/robot", &home)?;
     log_actuators(rec, "robot", &home)?;
@@ -14,7 +14,7 @@ pub(super) fn log_home(rec: &Recording, robot: &Robot) -> Result<(), RecordError
 }
 
 /// `robot/nominal/*` (blue) and `robot/actual/*` (orange).
-pub(super) fn log_worst_pose(rec: &Recording, at: At, pose: &WorstPose, robot: &Robot) -> Result<(), RecordError> {
+pub(super) fn log_worst_pose(rec: &Recording, at: At, pose: &WorstPose, robot: &Mechanism) -> Result<(), RecordError> {
     let drawing = |c: &Configuration| RobotDrawing::of(robot, &c.joints, &c.orientation);
     log_robot(rec, "robot/nominal", at, &drawing(&pose.nominal), colors::NOMINAL)?;
     log_robot(rec, "robot/actual", at, &drawing(&pose.actual), colors::ACTUAL)

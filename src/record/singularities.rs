@@ -4,13 +4,13 @@
 
 use super::overlays::text_labels;
 use super::{At, RecordError, Recording, colors, geometry};
-use crate::agile_eye::singularity::Branch;
+use crate::agile_eye::singularity::{Branch, SingularityCurve};
 use crate::robot::singularity::{Kind, SliceSingularities};
 use crate::sweep::Slice;
 
-/// `singularities/tt_space/curves`: the six curves, C+ red and C− yellow.
-pub(super) fn log_tt_space_curves(rec: &Recording) -> Result<(), RecordError> {
-    let curves = geometry::tt_space_curves();
+/// `singularities/tt_space/curves`: the closed-form curves, C+ red and C− yellow.
+pub(super) fn log_tt_space_curves(rec: &Recording, curves: &[SingularityCurve]) -> Result<(), RecordError> {
+    let curves = geometry::tt_space_curves(curves);
     rec.log(
         "singularities/tt_space/curves",
         At::Static,
@@ -23,19 +23,25 @@ pub(super) fn log_tt_space_curves(rec: &Recording) -> Result<(), RecordError> {
     )
 }
 
-/// Everything of one slice: its crossings, the curves lying in it, its rim in T&T space.
-pub(super) fn log_slice(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
-    log_slice_points(rec, at, slice)?;
-    log_slice_curves(rec, at, slice)?;
+/// Everything of one slice of closed-form `curves`: its crossings, the curves lying in it, its
+/// rim in T&T space.
+pub(super) fn log_slice(
+    rec: &Recording,
+    at: At,
+    slice: &Slice,
+    curves: &[SingularityCurve],
+) -> Result<(), RecordError> {
+    log_slice_points(rec, at, slice, curves)?;
+    log_slice_curves(rec, at, slice, curves)?;
     log_tt_space_slice(rec, at, slice)
 }
 
 /// `singularities/slice/points`: a cross where the slice meets C1+, C2+, C3+, and
 /// `singularities/slice/labels`: their names, white, toward the disc's centre from each cross,
 /// clear of the azimuth labels near the rim and legible over the brightest colours.
-fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
+fn log_slice_points(rec: &Recording, at: At, slice: &Slice, curves: &[SingularityCurve]) -> Result<(), RecordError> {
     let raster = &slice.raster;
-    let crosses = geometry::slice_crosses(raster, slice.sigma());
+    let crosses = geometry::slice_crosses(curves, raster, slice.sigma());
     let size = raster.pixels as f32 / 45.0;
     let strips: Vec<geometry::Strip2> = crosses.iter().flat_map(|(_, p)| geometry::cross(*p, size)).collect();
     rec.log("singularities/slice/points", at, &singular_lines(strips, 60.0))?;
@@ -46,8 +52,8 @@ fn log_slice_points(rec: &Recording, at: At, slice: &Slice) -> Result<(), Record
 }
 
 /// `singularities/slice/curves`: the curves lying whole in the slice, dashed.
-fn log_slice_curves(rec: &Recording, at: At, slice: &Slice) -> Result<(), RecordError> {
-    let curves = geometry::slice_curves(&slice.raster, slice.sigma(), 6);
+fn log_slice_curves(rec: &Recording, at: At, slice: &Slice, curves: &[SingularityCurve]) -> Result<(), RecordError> {
+    let curves = geometry::slice_curves(curves, &slice.raster, slice.sigma(), 6);
     let dashes: Vec<geometry::Strip2> = curves.into_iter().flat_map(|(_, d)| d).collect();
     rec.log("singularities/slice/curves", at, &singular_lines(dashes, 59.0))
 }

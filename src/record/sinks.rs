@@ -234,13 +234,6 @@ fn viewer_error(viewer: &Viewer, why: String) -> RecordError {
     RecordError::Viewer { url: viewer.url().to_owned(), why }
 }
 
-/// `url` if it is a viewer's URL (`rerun+http://HOST:PORT/proxy`); for the command line.
-pub fn check_viewer_url(url: &str) -> Result<String, String> {
-    url.parse::<rerun::external::re_uri::ProxyUri>()
-        .map(|_| url.to_owned())
-        .map_err(|e| format!("not a viewer URL such as rerun+http://127.0.0.1:9876/proxy: {e}"))
-}
-
 fn parse_url(url: &str) -> Result<rerun::external::re_uri::ProxyUri, RecordError> {
     url.parse().map_err(|source| RecordError::ViewerUrl { url: url.to_owned(), source })
 }

@@ -20,7 +20,7 @@
 //! from the parallel singularity (`det A = 0`).
 
 use super::Robot;
-use crate::agile_eye::{AssemblyMode, Joints, WorkingMode};
+use super::{AssemblyMode, Joints, WorkingMode};
 use crate::error::KinematicsError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::f64::consts::TAU;

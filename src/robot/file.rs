@@ -11,7 +11,7 @@
 //! Every error names the place in the file (line and column, and the key) and what is wrong.
 
 use super::{Leg, Robot, angle_between};
-use crate::agile_eye::WorkingMode;
+use crate::robot::WorkingMode;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 use std::ops::Range;
@@ -119,7 +119,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Robot, RobotFileError> {
         (Some(_), None, None) => Rotation3::identity(),
         _ => tt_frame(&axis, file.tt_x.as_ref(), &legs).map_err(|(s, w)| at(s, w))?,
     };
-    let fingerprint = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+    let fingerprint = crate::fnv::fnv1a(text.as_bytes());
     let robot = Robot { name, source: file.source.clone(), legs, axis_platform: axis, tt_frame, sigma0, fingerprint };
     check_home(&robot).map_err(|w| at(None, w))?;
     Ok(robot)

@@ -6,8 +6,8 @@
 //! `rho = hypot(A, B)`. The two roots close the leg in its two working modes, told apart by
 //! the sign of `w . (u x v)`; where `|C| > rho` no intermediate axis reaches `v`.
 
+use super::{Joints, WorkingMode};
 use super::{Leg, Robot};
-use crate::agile_eye::{Joints, WorkingMode};
 use crate::error::KinematicsError;
 use nalgebra::{Rotation3, Vector3};
 

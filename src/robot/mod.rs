@@ -16,14 +16,30 @@
 pub mod dk;
 pub mod file;
 pub mod ik;
+pub mod jacobian;
+pub mod mode;
 pub mod presets;
 pub mod report;
 pub mod singularity;
 
-use crate::agile_eye::{Jacobian, Joints, WorkingMode};
+pub use jacobian::Jacobian;
+pub use mode::WorkingMode;
+
 use crate::rotation::rot_z;
 use crate::tilt_torsion::TiltTorsion;
 use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// Actuated joint angles `(q1, q2, q3)`, radians.
+pub type Joints = [f64; 3];
+
+/// One solution of the direct kinematics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AssemblyMode {
+    /// Platform orientation (platform to base).
+    pub rotation: Rotation3<f64>,
+    /// The working mode it lies in; `None` if some leg is exactly singular.
+    pub mode: Option<WorkingMode>,
+}
 
 /// One leg: unit axes at home and its two link angles (radians).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -151,19 +167,5 @@ impl Robot {
     /// The end-effector's axis of symmetry at orientation `r`, base frame.
     pub fn axis_at(&self, r: &Rotation3<f64>) -> Vector3<f64> {
         r * self.axis_platform
-    }
-
-    /// Whether this is the Agile Eye of `crate::agile_eye` (to 1e-14 in every vector and
-    /// 1e-14 rad in sigma0), whose closed forms then apply.
-    pub fn is_agile_eye(&self) -> bool {
-        let eye = presets::agile_eye();
-        let close = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).amax() <= 1e-14;
-        self.legs
-            .iter()
-            .zip(&eye.legs)
-            .all(|(a, b)| close(&a.u, &b.u) && close(&a.w0, &b.w0) && close(&a.v_platform, &b.v_platform))
-            && close(&self.axis_platform, &eye.axis_platform)
-            && (self.tt_frame.matrix() - eye.tt_frame.matrix()).amax() <= 1e-14
-            && (self.sigma0 - eye.sigma0).abs() <= 1e-14
     }
 }

@@ -8,7 +8,7 @@ use std::str::FromStr;
 /// (leg 1 first). Home is in `+++`.
 ///
 /// ```
-/// use rotacc::agile_eye::WorkingMode;
+/// use rotacc::robot::WorkingMode;
 /// let m: WorkingMode = "+-+".parse().unwrap();
 /// assert_eq!(m.signs(), [1.0, -1.0, 1.0]);
 /// assert_eq!(m.to_string(), "+-+");
@@ -63,7 +63,7 @@ impl WorkingMode {
     /// `"abc"` becomes `"cab"`. In T&T angles that symmetry is `phi -> phi + 120 deg`.
     ///
     /// ```
-    /// use rotacc::agile_eye::WorkingMode;
+    /// use rotacc::robot::WorkingMode;
     /// let m: WorkingMode = "+--".parse().unwrap();
     /// assert_eq!(m.rotated().to_string(), "-+-");
     /// assert_eq!(WorkingMode::HOME.rotated(), WorkingMode::HOME);

@@ -18,7 +18,7 @@
 //! below [`POINT_TOLERANCE`] are kept, one per distinct point.
 
 use super::Robot;
-use crate::agile_eye::WorkingMode;
+use crate::robot::WorkingMode;
 use crate::tilt_torsion::TiltTorsion;
 use nalgebra::{Rotation3, Vector3};
 use rayon::prelude::*;

@@ -84,8 +84,8 @@ impl Estimate {
             Method::Certified { .. } => CERTIFIED_GENERAL_S.0 + CERTIFIED_GENERAL_S.1 * o.parameters.eps_deg,
             _ => per_pixel * GENERAL_FACTOR,
         };
-        let cost = |r: &crate::robot::Robot| if r.is_agile_eye() { per_pixel } else { general };
-        let per_pixel = o.designs.iter().map(|r| cost(r)).sum::<f64>().max(per_pixel);
+        let cost = |m: &crate::mechanism::Mechanism| if m.closed_form() { per_pixel } else { general };
+        let per_pixel = o.designs.iter().map(cost).sum::<f64>().max(per_pixel);
         let sweeps = if o.all_modes { 9.0 } else { 1.0 };
         let compare = if o.compare { COMPARE_S } else { 0.0 };
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -171,7 +171,7 @@ mod tests {
 
     fn estimate(args: &str) -> Estimate {
         let cli = Cli::parse_from(format!("rotacc --threads 2 {args}").split_whitespace());
-        Estimate::of(&SweepOptions::from_cli_arguments(&cli.sweep))
+        Estimate::of(&SweepOptions::from_cli_arguments(&cli.sweep).unwrap())
     }
 
     #[test]

@@ -4,8 +4,8 @@
 
 use super::staged::Staged;
 use crate::export::ParquetExport;
-use crate::options::Parameters;
 use crate::sweep::Slice;
+use crate::sweep::description::Parameters;
 use anyhow::{Context, Result};
 use std::fs::File;
 use std::path::PathBuf;

@@ -5,20 +5,39 @@
 use super::paths::{Output, PathError, resolve};
 use super::staged::{self, Staged};
 use crate::cli::{MeasureArgs, RegisterArg};
+use crate::input::{InputError, load_robot};
 use crate::measure::{FileInput, MeasureOptions, Register, Report, Sample, SampleResult};
+use crate::mechanism::Mechanism;
 use anyhow::{Context, Result};
 use nalgebra::Vector3;
 use std::io::Write;
 
 impl MeasureOptions {
-    /// The options of `rotacc measure` as given.
-    pub fn from_cli_arguments(args: &MeasureArgs) -> Self {
-        let axis = match (&args.axis, &args.robot) {
+    /// The options of `rotacc measure` as given, with its robot read.
+    ///
+    /// # Errors
+    /// Where the robot cannot be read, or `--eps` is given with an axis other than the
+    /// robot's (its envelope is for its own axis of symmetry).
+    pub fn from_cli_arguments(args: &MeasureArgs) -> Result<Self, InputError> {
+        let robot = args.robot.as_deref().map(load_robot).transpose()?.map(Mechanism::new);
+        let axis = match (&args.axis, &robot) {
             (Some(a), _) => Vector3::from(*a),
-            (None, Some(robot)) => robot.axis_platform,
+            (None, Some(robot)) => robot.axis_platform(),
             (None, None) => Vector3::z(),
         };
-        MeasureOptions {
+        if let (Some(_), Some(given), Some(robot)) = (args.eps, args.axis, &robot) {
+            let a = robot.axis_platform();
+            if (Vector3::from(given) - a).norm() > 1e-9 {
+                return Err(InputError(format!(
+                    "--eps compares with the envelope of robot {:?} about its own axis of symmetry ({:.6},{:.6},{:.6}): drop --axis or give that one",
+                    robot.name(),
+                    a.x,
+                    a.y,
+                    a.z
+                )));
+            }
+        }
+        Ok(MeasureOptions {
             axis,
             register: match args.register {
                 RegisterArg::None => Register::None,
@@ -27,11 +46,11 @@ impl MeasureOptions {
             },
             euler: args.euler,
             radians: args.radians,
-            robot: args.robot.as_ref().map(|r| std::sync::Arc::new((**r).clone())),
+            robot,
             mode: args.mode,
             iso: args.iso,
             eps: args.eps.map(f64::to_radians),
-        }
+        })
     }
 }
 
@@ -40,7 +59,7 @@ pub const APPENDED: &str = "alpha_deg,beta_deg,angle_deg,flags";
 
 /// `rotacc measure`.
 pub fn measure(args: &MeasureArgs) -> Result<()> {
-    let options = MeasureOptions::from_cli_arguments(args);
+    let options = MeasureOptions::from_cli_arguments(args)?;
     let input = FileInput { path: args.input.clone(), name: args.input.display().to_string() };
     let (summary, per_sample, recording) = plan(args)?;
     // The header first: a bad one is reported before any output is created.
@@ -62,7 +81,7 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
         rows.finish().with_context(|| format!("cannot write {}", args.per_sample.as_ref().expect("rows").display()))?;
     }
     if let Some(file) = staged_summary.as_mut() {
-        let summary = Summary::new(args, &input, &layout, &report);
+        let summary = Summary::new(args, &options, &input, &layout, &report);
         let mut json = serde_json::to_vec_pretty(&summary).context("cannot write JSON")?;
         json.push(b'\n');
         file.write_all(&json)?;
@@ -108,7 +127,13 @@ struct Parameters {
 }
 
 impl<'r> Summary<'r> {
-    fn new(args: &MeasureArgs, input: &FileInput, layout: &crate::measure::csv::Layout, report: &'r Report) -> Self {
+    fn new(
+        args: &MeasureArgs,
+        options: &MeasureOptions,
+        input: &FileInput,
+        layout: &crate::measure::csv::Layout,
+        report: &'r Report,
+    ) -> Self {
         Summary {
             input: InputFigures {
                 file: input.name.clone(),
@@ -121,7 +146,7 @@ impl<'r> Summary<'r> {
                 euler: args.euler.map(|e| e.to_string()),
                 angles_in: if args.radians { "radians" } else { "degrees" },
                 iso_convention: args.iso.to_string(),
-                robot: args.robot.as_ref().map(|r| r.name.clone()),
+                robot: options.robot.as_ref().map(|m| m.name().to_owned()),
                 mode: args.mode.to_string(),
             },
             report,

@@ -15,10 +15,10 @@ pub mod summary;
 pub use interrupt::{end, on_signal, say};
 
 use crate::cli::{Cli, Command, PoseArgs, RobotArgs, RobotCommand, SweepArgs};
+use crate::mechanism::Mechanism;
 use crate::options::{Method, Outputs, SweepOptions};
 use crate::pose::PoseReport;
 use crate::record::{self, Contents, Recording, Sinks};
-use crate::robot::Robot;
 use crate::robot::report::RobotReport;
 use crate::robot::singularity::slice_singularities;
 use crate::sweep::compare::compare_slice;
@@ -47,10 +47,11 @@ pub fn run(cli: &Cli) -> Result<()> {
     }
 }
 
-/// The exit status of a failed run: 2 for bad input (an output path that cannot be written,
-/// found before anything is computed), 1 for anything else.
+/// The exit status of a failed run: 2 for bad input (a robot that cannot be read, an output
+/// path that cannot be written, found before anything is computed), 1 for anything else.
 pub fn exit_status(e: &anyhow::Error) -> u8 {
     let bad_input = e.downcast_ref::<paths::PathError>().is_some()
+        || e.downcast_ref::<crate::input::InputError>().is_some()
         || matches!(e.downcast_ref::<crate::measure::MeasureError>(), Some(crate::measure::MeasureError::Input(_)));
     if bad_input { 2 } else { 1 }
 }
@@ -58,7 +59,7 @@ pub fn exit_status(e: &anyhow::Error) -> u8 {
 /// `rotacc sweep`: the outputs are checked and staged before anything is computed, and put
 /// in place together once all are complete.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
-    let options = SweepOptions::from_cli_arguments(args);
+    let options = SweepOptions::from_cli_arguments(args)?;
     let plan = Plan::check(&options.outputs)?;
     announce(&options, &plan)?;
     let pool =
@@ -70,7 +71,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     if options.outputs.stdout {
         stdout::watch();
     }
-    let robots: Vec<&Robot> = options.designs.iter().map(|r| r.as_ref()).collect();
+    let robots: Vec<&Mechanism> = options.designs.iter().collect();
     if let Some(rec) = &recording {
         record::log_static_scene(rec, &options.parameters, &options.sweep.raster, &options.scales, &robots)?;
     }
@@ -140,9 +141,9 @@ fn open_recording(o: &SweepOptions, file: Option<&Staged>) -> Result<Option<Reco
         gaps: matches!(o.method, Method::Certified { .. }),
         compare: o.compare,
         modes: o.all_modes,
-        other_robot: !o.sweep.robot.is_agile_eye(),
+        other_robot: !o.sweep.mechanism.closed_form(),
         designs: if o.designs.len() > 1 {
-            o.designs.iter().map(|r| (r.name.clone(), record::design_path(&r.name))).collect()
+            o.designs.iter().map(|m| (m.name().to_owned(), record::design_path(m.name()))).collect()
         } else {
             Vec::new()
         },
@@ -175,14 +176,14 @@ struct SliceShared<'a> {
 /// there are several): the first design's summaries, and with several the designs' table.
 fn sweep_designs(
     options: &SweepOptions,
-    robots: &[&Robot],
+    robots: &[&Mechanism],
     shared: &SliceShared,
     mut export: Option<&mut ExportTable>,
 ) -> Result<(Vec<SliceSummary>, Vec<DesignSummary>)> {
     let mut designs: Vec<(Vec<SliceSummary>, Vec<Slice>)> = Vec::new();
-    for robot in &options.designs {
-        let params = SweepParams { robot: robot.clone(), ..options.sweep.clone() };
-        let runner = SliceRun { options, params: &params, scope: record::design_scope(robots, robot), shared };
+    for mechanism in &options.designs {
+        let params = SweepParams { mechanism: mechanism.clone(), ..options.sweep.clone() };
+        let runner = SliceRun { options, params: &params, scope: record::design_scope(robots, mechanism), shared };
         let run = options
             .sweep
             .sigmas_deg
@@ -196,9 +197,9 @@ fn sweep_designs(
         robots
             .iter()
             .zip(compare_designs(&slices))
-            .map(|(r, slices)| DesignSummary {
-                robot: r.name.clone(),
-                robot_hash: format!("{:016x}", r.fingerprint),
+            .map(|(m, slices)| DesignSummary {
+                robot: m.name().to_owned(),
+                robot_hash: format!("{:016x}", m.robot().fingerprint),
                 slices,
             })
             .collect()
@@ -213,7 +214,7 @@ impl SliceRun<'_> {
     /// its summary, timed on the sweep alone.
     fn run(&self, sigma_deg: i64, export: Option<&mut ExportTable>) -> Result<(SliceSummary, Slice)> {
         let (o, p) = (self.options, self.params);
-        let name = self.scope.as_ref().map_or(String::new(), |_| format!("{}: ", p.robot.name));
+        let name = self.scope.as_ref().map_or(String::new(), |_| format!("{}: ", p.mechanism.name()));
         self.shared.progress.message(format!("{name}σ = {sigma_deg}°"));
         let start = Instant::now();
         let slice = self
@@ -223,17 +224,18 @@ impl SliceRun<'_> {
         let wall_s = start.elapsed().as_secs_f64();
         let stats = slice.stats();
         if let Some(rec) = self.shared.recording {
-            let robot = &p.robot;
-            let pose = stats.worst_alpha.as_ref().and_then(|w| worst_pose(&slice, w, p.mode, robot));
-            // Another robot's singularities, on a grid twice as fine as the map (at most 721
-            // nodes a side); the Agile Eye's are its closed-form curves.
-            let found = (!robot.is_agile_eye()).then(|| {
+            let mechanism = &p.mechanism;
+            let pose = stats.worst_alpha.as_ref().and_then(|w| worst_pose(&slice, w, p.mode, mechanism));
+            // Singularities not known in closed form are traced on a grid twice as fine as the
+            // map (at most 721 nodes a side).
+            let found = mechanism.singularity_curves().is_none().then(|| {
                 let nodes = (2 * p.raster.pixels + 1).min(721);
                 let sigma = crate::sweep::torsion(sigma_deg);
+                let robot = mechanism.robot();
                 self.shared.pool.install(|| slice_singularities(robot, p.mode, sigma, p.raster.theta_max, nodes))
             });
             rec.in_scope(self.scope.as_deref(), || {
-                record::log_slice(rec, &o.scales, &slice, &stats, pose.as_ref(), robot, found.as_ref())
+                record::log_slice(rec, &o.scales, &slice, &stats, pose.as_ref(), mechanism, found.as_ref())
             })?;
         }
         let compare = o.compare.then(|| self.compare(&slice)).transpose()?;
@@ -248,7 +250,7 @@ impl SliceRun<'_> {
             }
         }
         if let Some(table) = export {
-            table.write(&slice, &p.robot.name)?;
+            table.write(&slice, p.mechanism.name())?;
         }
         Ok((SliceSummary { stats, wall_s, compare, modes }, slice))
     }
@@ -291,7 +293,7 @@ fn print_report(outputs: &Outputs, writes_stdout: bool, summary: &Summary) {
 
 /// `rotacc pose`.
 pub fn pose(args: &PoseArgs) -> Result<()> {
-    let report = PoseReport::for_robot(&args.robot, args.tt, args.mode);
+    let report = PoseReport::new(&Mechanism::new(crate::input::load_robot(&args.robot)?), args.tt, args.mode);
     write_report(&report, args.json, || report.to_text())
 }
 
@@ -318,7 +320,7 @@ pub fn robot(args: &RobotArgs) -> Result<()> {
             Ok(())
         }
         RobotCommand::Show(show) => {
-            let report = RobotReport::new(&show.robot);
+            let report = RobotReport::new(&crate::input::load_robot(&show.robot)?);
             write_report(&report, show.json, || report.to_text())
         }
     }

@@ -1,9 +1,9 @@
 //! What a sweep reports: the summary JSON and the text report, one line per slice.
 
 use crate::euler::Convention;
-use crate::options::Parameters;
 use crate::sweep::SliceStats;
 use crate::sweep::compare::{CompareSummary, FRAMES};
+use crate::sweep::description::Parameters;
 use crate::sweep::modes::ModesSlice;
 use crate::sweep::stats::{Distribution, Worst};
 use crate::sweep::symmetry::SymmetryCheck;

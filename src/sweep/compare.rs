@@ -169,7 +169,7 @@ impl CompareSlice {
 }
 
 /// The comparison at the nominal pose `tt`, over the corners of the box `+-eps`.
-pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::agile_eye::WorkingMode) -> Option<CompareMax> {
+pub fn compare_pixel(tt: TiltTorsion, eps: f64, mode: crate::robot::WorkingMode) -> Option<CompareMax> {
     let n = nominal_at(tt, eps, mode)?;
     let r0 = rotation_from_platform_axes(&n.v0);
     let frames: [Matrix3<f64>; 2] = [Matrix3::identity(), tt_frame().matrix().transpose()];

@@ -76,3 +76,9 @@ fn design_slice(slice: &Slice, common: &[bool]) -> DesignSlice {
         unreachable: count(|p| matches!(p, Pixel::Unreachable)),
     }
 }
+
+/// A design's key, as the recording's subtrees and the check that designs are distinct name
+/// it: its name with every character other than a letter, a digit, `-` and `_` replaced by `_`.
+pub fn design_key(name: &str) -> String {
+    name.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}

@@ -150,7 +150,7 @@ impl Maximizer for Corners {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::tilt_torsion::TiltTorsion;
     use rand::{Rng, SeedableRng, rngs::StdRng};
 

@@ -7,6 +7,7 @@
 
 pub mod certified;
 pub mod compare;
+pub mod description;
 pub mod designs;
 pub mod grid;
 pub mod joint_box;
@@ -26,8 +27,8 @@ pub use nominal::{LeftAssemblyMode, Nominal};
 pub use raster::Raster;
 pub use stats::SliceStats;
 
-use crate::agile_eye::{WorkingMode, camera_axis, orientation_from_parts, orientation_from_tt};
-use crate::robot::Robot;
+use crate::mechanism::Mechanism;
+use crate::robot::WorkingMode;
 use crate::tilt_torsion::TiltTorsion;
 use rayon::prelude::*;
 
@@ -42,9 +43,8 @@ pub struct SweepParams {
     pub eps: f64,
     /// Working mode of the whole map.
     pub mode: WorkingMode,
-    /// The robot: the Agile Eye's closed forms where it is that one ([`Robot::is_agile_eye`]),
-    /// its own IK and Newton's DK elsewhere.
-    pub robot: std::sync::Arc<Robot>,
+    /// The robot and its kinematics.
+    pub mechanism: Mechanism,
 }
 
 /// The outcome at one pixel.
@@ -138,19 +138,12 @@ impl Slice {
     }
 }
 
-static AXIS: std::sync::LazyLock<nalgebra::Vector3<f64>> =
-    std::sync::LazyLock::new(|| camera_axis().axis().into_inner());
-
-/// The nominal pose of pixel `(phi, theta)` at torsion `sigma`, prepared for evaluation;
-/// `None` where the pose itself is singular (its IK is undefined).
+/// The Agile Eye's nominal pose at T&T angles `tt` in working mode `mode`, prepared for the
+/// error pair of joint errors within `eps`; `None` where the pose itself is singular (its IK
+/// is undefined).
 pub fn nominal_at(tt: TiltTorsion, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-    nominal_of(&orientation_from_tt(tt), eps, mode)
-}
-
-/// The nominal of orientation `r`, with the camera's axis: what [`nominal_at`] and the sweep's
-/// pixels share.
-fn nominal_of(r: &nalgebra::Rotation3<f64>, eps: f64, mode: WorkingMode) -> Option<Nominal> {
-    Nominal::new(r, eps, mode.signs(), &AXIS)
+    let eye = Mechanism::agile_eye();
+    eye.nominal(&eye.orientation_from_tt(tt), eps, mode.signs()).ok()
 }
 
 /// What a pixel's nominal orientation shares with every slice: `phi.sin_cos()` and the
@@ -159,13 +152,6 @@ fn nominal_of(r: &nalgebra::Rotation3<f64>, eps: f64, mode: WorkingMode) -> Opti
 struct PixelAngles {
     phi_sin_cos: (f64, f64),
     part: nalgebra::Matrix3<f64>,
-}
-
-impl PixelAngles {
-    /// [`nominal_at`] for this pixel at torsion `sigma`, given as `(sigma - sigma0).sin_cos()`, to the bit.
-    fn nominal(&self, shifted_sigma: (f64, f64), eps: f64, mode: WorkingMode) -> Option<Nominal> {
-        nominal_of(&orientation_from_parts(&self.part, self.phi_sin_cos, shifted_sigma), eps, mode)
-    }
 }
 
 /// The angles of every pixel of `raster` (`None` outside the disc) in the T&T frame `q`,
@@ -198,58 +184,22 @@ fn pixel_angles(raster: Raster, q: &nalgebra::Matrix3<f64>) -> std::sync::Arc<Ve
     table
 }
 
-/// Computes the slice of torsion `sigma_deg` (whole degrees) with `method`, calling `progress(n)` as pixels complete
-/// (from any thread), in the current rayon pool.
+/// Computes the slice of torsion `sigma_deg` (whole degrees) with `method`, calling
+/// `progress(n)` as pixels complete (from any thread), in the current rayon pool: each pixel's
+/// nominal through the mechanism's T&T frame and IK, its maxima through `method`.
 pub fn sweep_slice(
     params: &SweepParams,
     sigma_deg: i64,
     method: &dyn Maximizer,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Slice {
-    if !params.robot.is_agile_eye() {
-        return sweep_general_slice(params, sigma_deg, method, progress);
-    }
-    let raster = params.raster;
-    let shifted_sigma = (torsion(sigma_deg) - crate::agile_eye::SIGMA0).sin_cos();
-    let angles = pixel_angles(raster, crate::agile_eye::tt_frame().matrix());
-    let pixels: Vec<Pixel> = (0..raster.len())
-        .into_par_iter()
-        .with_min_len(8)
-        .map(|index| {
-            let pixel = match &angles[index] {
-                None => Pixel::Outside,
-                Some(pixel) => match pixel.nominal(shifted_sigma, params.eps, params.mode) {
-                    None => Pixel::Singular,
-                    Some(nominal) => match method.maximize(&nominal) {
-                        Ok(m) => Pixel::Valid(m),
-                        Err(_) => Pixel::Singular,
-                    },
-                },
-            };
-            // Report in batches of a row to keep the counter off the hot path.
-            if (index + 1) % raster.pixels == 0 {
-                progress(raster.pixels as u64);
-            }
-            pixel
-        })
-        .collect();
-    Slice { sigma_deg, raster, eps: params.eps, pixels }
-}
-
-/// [`sweep_slice`] for a robot other than the Agile Eye: each pixel's nominal through the
-/// robot's own T&T frame and IK ([`Nominal::of_robot`]).
-fn sweep_general_slice(
-    params: &SweepParams,
-    sigma_deg: i64,
-    method: &dyn Maximizer,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Slice {
-    let (raster, robot) = (params.raster, &params.robot);
+    let (raster, mechanism) = (params.raster, &params.mechanism);
     let signs = params.mode.signs();
-    let q = robot.tt_frame.matrix();
-    let shifted_sigma = (torsion(sigma_deg) - robot.sigma0).sin_cos();
+    let frame = mechanism.tt_frame();
+    let q = frame.matrix();
+    let shifted_sigma = (torsion(sigma_deg) - mechanism.sigma0()).sin_cos();
     let angles = pixel_angles(raster, q);
-    let constants = nominal::RobotConstants::of(robot);
+    let nominals = mechanism.nominals();
     let pixels: Vec<Pixel> = (0..raster.len())
         .into_par_iter()
         .with_min_len(8)
@@ -258,13 +208,14 @@ fn sweep_general_slice(
                 None => Pixel::Outside,
                 Some(pixel) => {
                     let r0 = TiltTorsion::framed_orientation(q, &pixel.part, pixel.phi_sin_cos, shifted_sigma);
-                    match Nominal::of_constants(robot, &constants, &r0, params.eps, signs) {
+                    match nominals.at(&r0, params.eps, signs) {
                         Err(nominal::NoNominal::Unreachable) => Pixel::Unreachable,
                         Err(nominal::NoNominal::Singular) => Pixel::Singular,
                         Ok(nominal) => method.maximize(&nominal).map_or(Pixel::Singular, Pixel::Valid),
                     }
                 }
             };
+            // Report in batches of a row to keep the counter off the hot path.
             if (index + 1) % raster.pixels == 0 {
                 progress(raster.pixels as u64);
             }

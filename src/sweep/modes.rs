@@ -3,7 +3,7 @@
 
 use super::symmetry::{self, SymmetryCheck};
 use super::{Maximizer, Raster, Slice, SweepParams, sweep_slice, torsion};
-use crate::agile_eye::WorkingMode;
+use crate::robot::WorkingMode;
 
 /// The alpha and beta maps of one working mode, degrees, NaN where no value (as [`Slice::map`]).
 #[derive(Clone, Debug, PartialEq)]

@@ -205,7 +205,7 @@ impl Nominal {
         eps: f64,
         signs: [f64; 3],
     ) -> Result<Self, NoNominal> {
-        let mode = crate::agile_eye::WorkingMode::from_products(signs).expect("signs of +-1");
+        let mode = crate::robot::WorkingMode::from_products(signs).expect("signs of +-1");
         let closure = constants.closure;
         let v: [Vector3<f64>; 3] = std::array::from_fn(|i| r0 * closure.v_platform[i]);
         let w = crate::robot::ik::inverse_axes_of(&constants.legs, &v, mode).map_err(|e| match e {

@@ -15,7 +15,7 @@
 //!   the second point rules out for this robot.
 
 use super::{Maximizer, nominal_at};
-use crate::agile_eye::WorkingMode;
+use crate::robot::WorkingMode;
 use crate::tilt_torsion::TiltTorsion;
 use std::f64::consts::PI;
 

@@ -504,7 +504,7 @@ pub(super) fn settle(px: &Sampler, alpha: Attained, beta: Attained, tol: f64, bu
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::sweep::certified::enclosure::enclose as enclose_by_continuation;
     use crate::sweep::{Raster, nominal_at};
     use crate::tilt_torsion::TiltTorsion;

@@ -295,7 +295,7 @@ pub(super) mod tests {
     //! The enclosures against the DK itself and its finite differences: every bound must
     //! hold at every sampled point of its region, and the fine bounds stay close to the truth.
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::sweep::certified::refine::refine;
     use crate::sweep::{Raster, nominal_at};
     use crate::tilt_torsion::TiltTorsion;

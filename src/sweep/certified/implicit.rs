@@ -637,7 +637,7 @@ pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::robot::file;
     use crate::sweep::nominal::Nominal;
     use crate::tilt_torsion::TiltTorsion;

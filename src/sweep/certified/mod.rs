@@ -69,9 +69,9 @@ pub struct Certified {
 impl Certified {
     /// The default relative gap, `--tol`.
     pub const DEFAULT_TOL: f64 = 1e-4;
-    /// The default limit on regions per measure and pixel, `--budget`: far above the 662 and
-    /// 15,030 that the closed-form stage's hardest goal takes in the default sweeps at
-    /// eps = 0.01 and 0.1 deg (docs/method.md, section 3.8).
+    /// The default limit on regions per measure and pixel, `--budget`: far above what the
+    /// closed-form stage's hardest goal takes in the default sweeps at eps = 0.01 and 0.1 deg
+    /// (docs/benchmarks.md).
     pub const DEFAULT_BUDGET: u32 = 65536;
 }
 
@@ -277,7 +277,7 @@ fn polish<M: Measure>(px: &Sampler, root: Option<&Enclosure>, b: Bracket, measur
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::sweep::{Raster, nominal_at};
     use crate::tilt_torsion::TiltTorsion;
 

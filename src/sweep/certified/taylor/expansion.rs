@@ -317,7 +317,7 @@ mod tests {
     //! The model and its remainders against the DK itself, at random offsets of the box:
     //! every bound must hold, and stay within a few orders of the error it bounds.
     use super::*;
-    use crate::agile_eye::WorkingMode;
+    use crate::robot::WorkingMode;
     use crate::sweep::certified::pixel::Sampler;
     use crate::sweep::{Raster, nominal_at};
     use crate::tilt_torsion::TiltTorsion;
