@@ -178,7 +178,7 @@ mod tests {
     fn the_default_run_is_short_and_the_largest_runs_are_announced() {
         let default = estimate("");
         assert!(!default.is_long(true), "{default:?}");
-        // The default recording is 2.55 MB (docs/benchmarks.md).
+        // The default recording's size, docs/benchmarks.md.
         assert!((2.4e6..2.8e6).contains(&default.recording_bytes), "{default:?}");
         let grid = estimate("--method grid --samples 501 --pixels 2001");
         assert!(grid.seconds > 30.0 * 86400.0 && grid.is_long(false), "{grid:?}");

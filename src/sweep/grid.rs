@@ -159,8 +159,8 @@ mod tests {
         // Robots other than the Agile Eye: the grid solves each sample from its neighbours'
         // orientations; solved alone from the nominal's, every sample gives the same maxima, at
         // the same offsets: on the Agile Eye's file next to the serial singularities of sigma =
-        // 120 deg (the first pixel, the slice's worst, where a joint error of 0.01 deg tilts
-        // the axis by 27.8 deg) as elsewhere, and on two presets at eps = 1 deg.
+        // 120 deg (the first pixel, the slice's worst) as elsewhere, and on two presets at
+        // eps = 1 deg.
         let aes =
             crate::robot::file::parse(include_str!("../../tests/common/agile-eye-symmetric.toml"), "aes").unwrap();
         let presets = ["orbita3d", "bai-2009"].map(|name| crate::robot::presets::preset(name).unwrap());

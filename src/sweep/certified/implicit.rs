@@ -55,8 +55,7 @@ const RHO_MAX: f64 = 0.3;
 const SMALLEST: f64 = 1.0 / 4096.0;
 /// Regions that cannot be enclosed before a goal's search gives up: next to a parallel
 /// singularity, where the regions that enclose shrink toward it without end, the search would
-/// otherwise spend its whole budget, for a pixel whose values the grid then sets anyway
-/// (docs/benchmarks.md, "Robots of any geometry", for the trade).
+/// otherwise spend its whole budget, for a pixel whose values the grid then sets anyway.
 const MAX_FAILURES: usize = 16;
 /// The root ball is sought on boxes about the nominal of `eps` times `2^-k`, `k` up to this.
 const ROOT_HALVINGS: i32 = 4;
@@ -706,8 +705,6 @@ mod tests {
                 }
             }
         }
-        // 439 balls; the worst error is 0.056 of its bound; the second-order remainders are a
-        // median 0.024 (at most 0.49) of the first-order models' errors.
         assert!(balls > 150, "only {balls} balls");
         assert!(worst > 1e-3, "vacuous: the worst error is {worst} of its bound");
         assert!(tighter == balls, "{tighter} of {balls} tighter");
@@ -754,7 +751,6 @@ mod tests {
                 }
             }
         }
-        // 102 boxes; the worst errors are 0.097, 0.071 and 0.019 of their bounds.
         assert!(boxes > 40, "only {boxes} oriented boxes");
         assert!(worst.iter().all(|&w| w > 5e-3), "{worst:?}");
     }

@@ -2,7 +2,7 @@
 //! proven upper bound beside the value attained. A pixel is certified where both gaps
 //! `upper - lower` are at most `tol * lower`. `docs/method.md` explains the method whole.
 //!
-//! A pixel goes through three stages, each settling what it can:
+//! A pixel of the Agile Eye goes through four stages, each settling what it can:
 //!
 //! 1. `taylor/`: a second-order Taylor model of the DK at the nominal pose, over the whole
 //!    box, with proven remainders: where both maxima are proven at vertices, two DK solves.
@@ -14,6 +14,10 @@
 //! 4. `closed_form.rs`: where those searches stop short, next to the singular curves, a
 //!    branch and bound on second-order Taylor models of the closed-form DK (`quadratic.rs`),
 //!    which need no continuation and hold however near a leg is to its singularity.
+//!
+//! A pixel of any other robot goes through stage 1, then `implicit.rs`, the general path's
+//! stage 4: a branch and bound on models of the DK's branch followed from the nominal, each
+//! region's branch proven by a contraction (balls, and boxes oriented by `oriented.rs`).
 //!
 //! Every stage samples the DK through `pixel.rs` (the sweep's own solve, so that every
 //! method sees the same bits and calls the same pixels singular) and proves its inequalities

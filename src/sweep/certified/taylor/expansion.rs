@@ -502,7 +502,7 @@ mod tests {
                 }
             }
         }
-        // Some of the modes rejected lie within a few dozen radii of the branch (12.7 at most).
+        // Some of the modes rejected lie within a few dozen radii of the branch.
         let counts = format!("{checked} vertices, {rejected} other modes rejected, the nearest {nearest} radii away");
         assert!(checked > 100 && rejected > 3 * checked && nearest < 50.0, "{counts}");
     }
