@@ -247,7 +247,7 @@ impl Nominals<'_> {
     #[inline]
     pub fn at(&self, r0: &Rotation3<f64>, eps: f64, signs: [f64; 3]) -> Result<Nominal, NoNominal> {
         match &self.constants {
-            None => Nominal::new(r0, eps, signs, &CAMERA_AXIS).ok_or(NoNominal::Singular),
+            None => Nominal::new(r0, eps, signs, &CAMERA_AXIS),
             Some(constants) => Nominal::of_constants(&self.mechanism.robot, constants, r0, eps, signs),
         }
     }

@@ -336,7 +336,7 @@ mod sweeps {
         for index in 0..raster.len() {
             let Some((phi, theta)) = raster.phi_theta_at(index) else { continue };
             let r0 = agile_eye::orientation_from_tt(TiltTorsion::new(phi, theta, 0.5));
-            let Some(closed) = Nominal::new(&r0, eps, WorkingMode::HOME.signs(), &axis) else { continue };
+            let Ok(closed) = Nominal::new(&r0, eps, WorkingMode::HOME.signs(), &axis) else { continue };
             let general = Nominal::of_robot(eye, &r0, eps, WorkingMode::HOME.signs()).unwrap();
             let grid = Grid { samples: 5 };
             let (Ok(a), Ok(b)) = (grid.maximize(&closed), grid.maximize(&general)) else { continue };
@@ -365,7 +365,7 @@ mod sweeps {
             for index in 0..raster.len() {
                 let Some((phi, theta)) = raster.phi_theta_at(index) else { continue };
                 let r0 = agile_eye::orientation_from_tt(TiltTorsion::new(phi, theta, sigma));
-                let Some(closed) = Nominal::new(&r0, eps, WorkingMode::HOME.signs(), &axis) else { continue };
+                let Ok(closed) = Nominal::new(&r0, eps, WorkingMode::HOME.signs(), &axis) else { continue };
                 let general = Nominal::of_robot(eye, &r0, eps, WorkingMode::HOME.signs()).unwrap();
                 let (Ok(a), Ok(b)) = (m.maximize(&closed), m.maximize(&general)) else { continue };
                 let settled = |e: &rotacc::sweep::Extremum| e.upper == Some(e.value);

@@ -174,15 +174,15 @@ pub const WITNESS_CONDITIONING: f64 = 1e-6;
 impl Nominal {
     /// Prepares the nominal pose `r0` in working mode `signs`, with the unit axis of symmetry
     /// `axis` in the platform frame. Its intermediate axes are the inverse kinematics',
-    /// `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|`; `None` where a leg is serially singular
+    /// `w0_i = eps_i (u_i x v0_i) / |u_i x v0_i|`; [`NoNominal::Singular`] where a leg is serially singular
     /// (`|u_i x v0_i| < LEG_SINGULAR_SINE`, where the IK is undefined).
-    pub fn new(r0: &Rotation3<f64>, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Option<Self> {
+    pub fn new(r0: &Rotation3<f64>, eps: f64, signs: [f64; 3], axis: &Vector3<f64>) -> Result<Self, NoNominal> {
         let v0 = platform_axes(r0);
         let d0 = r0 * axis;
         let g = v0.map(|v| d0.cross(&v));
-        let w0 = intermediate_axes_closing(&v0, &signs).ok()?;
+        let w0 = intermediate_axes_closing(&v0, &signs).map_err(|_| NoNominal::Singular)?;
         let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
-        Some(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0, general: None })
+        Ok(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0, general: None })
     }
 
     /// The nominal pose `r0` of `robot` in working mode `signs` (its IK's joints), through

@@ -25,19 +25,17 @@
 //! The values attained are the sweep's samples; a measure is settled once every region's
 //! bound is within `(1 + tol)` of them.
 
+use super::branch_bound::{self, Open, SMALLEST, Stage};
 use super::margin::MARGIN;
 use super::pixel::Sampler;
 use super::quadratic::{Quad, QuadVec, Span, hessian_times, quadratic_at, slope_spread};
-use super::region::{ByUpper, Region};
+use super::region::Region;
 use crate::sweep::nominal::SAMPLE_SINGULAR_SINE;
 use nalgebra::Vector3;
-use std::collections::BinaryHeap;
 
 /// Every leg's product kept at least this far from zero on an enclosed region: the sweep's
 /// sample threshold, so that no sample of the region fails.
 const LEG_SINE: f64 = SAMPLE_SINGULAR_SINE * (1.0 + MARGIN);
-/// A region narrower than this share of `eps` that still cannot be enclosed ends the search.
-const SMALLEST: f64 = 1.0 / 4096.0;
 
 /// A measure attained in the box: its value (radians) and joint offsets.
 #[derive(Clone, Copy, Debug)]
@@ -410,73 +408,79 @@ impl Search {
     }
 }
 
-/// A region queued, with the index among the search's references of the sweep's solution at
-/// the center of the region it was split from, where that one was modelled: the reference of
-/// its axes' signs, so that only the others are solved at their centers.
-struct Part {
-    region: Region,
-    reference: Option<u32>,
+/// The closed form's analysis of regions for one goal (stage 4 of the Agile Eye): each region
+/// queued with the index among `references` of the sweep's solution at the center of the
+/// region it was split from, where that one was modelled (the reference of its axes' signs,
+/// so that only the others are solved at their centers).
+struct ClosedForm<'a> {
+    px: &'a Sampler<'a>,
+    goal: Goal,
+    s: &'a mut Search,
+    references: Vec<[Vector3<f64>; 3]>,
+    /// The whole box's enclosure, for the first region analysed (taken by it).
+    whole_box: Option<Option<&'a [QuadVec; 3]>>,
 }
 
-/// Maximises `goal` over the box, best first, within `budget` regions: the largest bound
-/// left (radians), at most its limit, where it closes. `whole_box` is the whole box's
-/// enclosure (`enclose` with the nominal's axes as reference), shared by the goals.
-fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize, whole_box: Option<&[QuadVec; 3]>) -> Option<f64> {
-    let whole = Part { region: Region::whole(px.eps()), reference: None };
-    let mut first = true;
-    let mut open = BinaryHeap::from([ByUpper { upper: f64::INFINITY, item: whole }]);
-    let mut references: Vec<[Vector3<f64>; 3]> = Vec::new();
-    let mut left = f64::NEG_INFINITY;
-    let smallest = px.eps() * SMALLEST;
-    for _ in 0..budget {
-        let Some(ByUpper { upper, item: Part { region, reference } }) = open.pop() else { return Some(left) };
-        if upper <= s.limit(goal) {
-            return Some(left.max(upper));
-        }
+impl Stage for ClosedForm<'_> {
+    type Item = Option<u32>;
+
+    fn limit(&self) -> f64 {
+        self.s.limit(self.goal)
+    }
+
+    fn analyse(
+        &mut self,
+        region: Region,
+        reference: Option<u32>,
+        upper: f64,
+        open: &mut Open<Option<u32>>,
+    ) -> Option<f64> {
+        let (px, goal) = (self.px, self.goal);
         let reference = match reference {
             Some(k) if !region.is_point() => k,
             _ => {
                 let center = px.configuration(region.c).ok()?;
-                s.attain(px, &center.sample, region.c);
+                self.s.attain(px, &center.sample, region.c);
                 if region.is_point() {
-                    left = left.max(goal.value(&center.sample));
-                    continue;
+                    return Some(goal.value(&center.sample));
                 }
-                references.push(center.v);
-                (references.len() - 1) as u32
+                self.references.push(center.v);
+                (self.references.len() - 1) as u32
             }
         };
         let span = Span::new(region.r);
-        let enclosed = if std::mem::take(&mut first) {
-            whole_box.copied()
-        } else {
-            enclose(px, &span, &region, &references[reference as usize])
+        let enclosed = match self.whole_box.take() {
+            Some(whole_box) => whole_box.copied(),
+            None => enclose(px, &span, &region, &self.references[reference as usize]),
         };
-        let modelled = enclosed.and_then(|v| goal.model(px, &span, &v, &s.tilt_direction(px, &region, &v)));
+        let modelled = enclosed.and_then(|v| goal.model(px, &span, &v, &self.s.tilt_direction(px, &region, &v)));
         // A region that cannot be modelled (a degeneracy of the closed form, a leg near its
         // singularity, or a measure's own condition) is split.
         let Some(model) = modelled else {
-            if !region.r.iter().any(|&r| r > smallest) {
+            if !region.r.iter().any(|&r| r > px.eps() * SMALLEST) {
                 return None;
             }
-            open.extend(region.split().map(|region| ByUpper { upper, item: Part { region, reference: None } }));
-            continue;
+            open.split(&region, upper, || None);
+            return Some(f64::NEG_INFINITY);
         };
         let bound = model.upper(&span).min(upper);
         let toward = model.toward(&region, px.eps());
         if let Ok(sample) = px.sample(toward) {
-            s.attain(px, &sample, toward);
+            self.s.attain(px, &sample, toward);
         }
-        if bound <= s.limit(goal) {
-            left = left.max(bound);
-            continue;
+        if bound <= self.s.limit(goal) {
+            return Some(bound);
         }
-        let dropped = model.parts(&region, bound, s.limit(goal), |part, upper| {
-            open.push(ByUpper { upper, item: Part { region: part, reference: Some(reference) } })
-        });
-        left = left.max(dropped);
+        Some(model.parts(&region, bound, self.s.limit(goal), |part, upper| open.push(upper, part, Some(reference))))
     }
-    None
+}
+
+/// Maximises `goal` over the box by [`branch_bound::maximize`] within `budget` regions: the
+/// largest bound left (radians), at most its limit, where it closes. `whole_box` is the whole
+/// box's enclosure (`enclose` with the nominal's axes as reference), shared by the goals.
+fn maximize(px: &Sampler, goal: Goal, s: &mut Search, budget: usize, whole_box: Option<&[QuadVec; 3]>) -> Option<f64> {
+    let mut stage = ClosedForm { px, goal, s, references: Vec::new(), whole_box: Some(whole_box) };
+    branch_bound::maximize(&mut stage, Region::whole(px.eps()), None, budget)
 }
 
 /// Settles both measures of the pixel of `px` by the closed-form branch and bound, from the

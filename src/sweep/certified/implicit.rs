@@ -37,22 +37,21 @@
 //! least the sweep's threshold (the branch in the working mode).
 
 use super::affine::{Affine, AffineVec, Span};
+use super::branch_bound::{self, Open, SMALLEST, Stage};
 use super::closed_form::{Attained, Goal, Search, any_normal};
 use super::margin::MARGIN;
 use super::oriented::{Center, OrientedBox};
 use super::pixel::{Sample, Sampler};
 use super::quadratic::{self, Quad, QuadVec};
-use super::region::{ByUpper, Region};
+use super::region::Region;
 use crate::agile_eye::platform_axes;
 use crate::sweep::method::{PixelMax, Status};
 use crate::sweep::nominal::{GeneralLegs, SAMPLE_SINGULAR_SINE};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::BTreeMap;
 
 /// The largest ball radius the rotation's bound `1.55 rho` is used with (radians).
 const RHO_MAX: f64 = 0.3;
-/// A region narrower than this share of `eps` that still cannot be enclosed ends the search.
-const SMALLEST: f64 = 1.0 / 4096.0;
 /// Regions that cannot be enclosed before a goal's search gives up: next to a parallel
 /// singularity, where the regions that enclose shrink toward it without end, the search would
 /// otherwise spend its whole budget, for a pixel whose values the grid then sets anyway.
@@ -439,14 +438,6 @@ fn sample(px: &Sampler, g: &GeneralLegs, ball: &Ball, offsets: [f64; 3]) -> Opti
     Some(Sample::new(offsets, px.n.measures(&platform_axes(&r))))
 }
 
-/// A region queued, with the last enclosed region holding it (the ball its center's solution
-/// is checked against).
-struct Part {
-    region: Region,
-    /// The holder's index among the search's balls.
-    holder: u32,
-}
-
 /// What a pixel's searches learn of a region, shared by its two goals (whose first regions
 /// are the same): the branch at its center, and its ball with the platform's columns there
 /// (`None` where it could not be enclosed or modelled), keyed by the region's bits. The
@@ -485,9 +476,89 @@ impl Known {
 /// A region's ball and the platform's columns on it.
 type Enclosed = (Ball, [QuadVec; 3]);
 
-/// Maximises `goal` over the box within `budget` regions, `root` the ball holding the whole
-/// box's center (the whole box's own, or a smaller one's about the nominal): the largest bound
-/// left (radians), or `None` where it cannot close; `known` holds the regions met before.
+/// The implicit stage's analysis of regions for one goal: each region queued with the index
+/// among `balls` of the last enclosed region holding it (the ball its center's solution is
+/// checked against); `known` holds the regions met before, `failed` counts those that could
+/// not be enclosed or modelled.
+struct Implicit<'a> {
+    px: &'a Sampler<'a>,
+    g: &'a GeneralLegs,
+    goal: Goal,
+    s: &'a mut Search,
+    known: &'a mut Known,
+    balls: Vec<Ball>,
+    failed: usize,
+}
+
+impl Stage for Implicit<'_> {
+    type Item = u32;
+
+    fn limit(&self) -> f64 {
+        self.s.limit(self.goal)
+    }
+
+    fn analyse(&mut self, region: Region, holder: u32, upper: f64, open: &mut Open<u32>) -> Option<f64> {
+        let (px, g, goal) = (self.px, self.g, self.goal);
+        let (entry, index) = match self.known.find(&region) {
+            Some(entry) => (entry, holder),
+            None => {
+                // The branch at the center: from the holder's ball where its region holds the
+                // center (the part of a region that could not be enclosed may lie outside), else
+                // followed there from the holder's center, the ball that reaches it becoming
+                // the holder.
+                let (center, index) = if self.balls[holder as usize].region.contains(&region.c) {
+                    (self.balls[holder as usize].branch_at(px, g, &region.c)?, holder)
+                } else {
+                    let (center, reached) = follow(px, g, &self.balls[holder as usize], region.c)?;
+                    self.balls.push(reached);
+                    (center, (self.balls.len() - 1) as u32)
+                };
+                let ball = if region.is_point() { None } else { enclose(px, g, &region, center) };
+                let enclosed = ball.and_then(|b| Some((b, frame(px, g, &b)?)));
+                (self.known.insert(&region, (center, enclosed)), index)
+            }
+        };
+        let (center, enclosed) = &self.known.entries[entry];
+        let Some((ball, v)) = enclosed else {
+            if region.is_point() {
+                let here = Sample::new(region.c, px.n.measures(&platform_axes(center)));
+                self.s.attain(px, &here, region.c);
+                return Some(goal.value(&here));
+            }
+            return split_failed(open, &region, upper, index, &mut self.failed, px.eps());
+        };
+        // The center's branch, as solved to rounding.
+        self.s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(center))), region.c);
+        let span = quadratic::Span::new(region.r);
+        // A goal's own condition failing on the region (alpha below 90 deg, every rotation
+        // within 120 deg of the nominal) splits it, its ball holding the parts' centers.
+        let Some(model) = goal.model(px, &span, v, &self.s.tilt_direction(px, &region, v)) else {
+            self.balls.push(*ball);
+            let held = (self.balls.len() - 1) as u32;
+            return split_failed(open, &region, upper, held, &mut self.failed, px.eps());
+        };
+        let bound = model.upper(&span).min(upper);
+        if bound <= self.s.limit(goal) {
+            return Some(bound);
+        }
+        // The branch where the model points: the value it attains may close other regions.
+        let toward = model.toward(&region, px.eps());
+        if let Some(at) = sample(px, g, ball, toward) {
+            self.s.attain(px, &at, toward);
+        }
+        if bound <= self.s.limit(goal) {
+            return Some(bound);
+        }
+        self.balls.push(*ball);
+        let held = (self.balls.len() - 1) as u32;
+        Some(model.parts(&region, bound, self.s.limit(goal), |part, upper| open.push(upper, part, held)))
+    }
+}
+
+/// Maximises `goal` over the box by [`branch_bound::maximize`] within `budget` regions, `root`
+/// the ball holding the whole box's center (the whole box's own, or a smaller one's about the
+/// nominal): the largest bound left (radians), or `None` where it cannot close; `known` holds
+/// the regions met before.
 fn maximize(
     px: &Sampler,
     g: &GeneralLegs,
@@ -497,103 +568,28 @@ fn maximize(
     budget: usize,
     known: &mut Known,
 ) -> Option<f64> {
-    let mut balls: Vec<Ball> = vec![*root];
-    let whole = Part { region: Region::whole(px.eps()), holder: 0 };
-    let mut open = BinaryHeap::from([ByUpper { upper: f64::INFINITY, item: whole }]);
-    let mut left = f64::NEG_INFINITY;
-    let smallest = px.eps() * SMALLEST;
-    let mut failed = 0;
-    for _ in 0..budget {
-        let Some(ByUpper { upper, item: Part { region, holder: index } }) = open.pop() else { return Some(left) };
-        if upper <= s.limit(goal) {
-            return Some(left.max(upper));
-        }
-        let (entry, index) = match known.find(&region) {
-            Some(entry) => (entry, index),
-            None => {
-                // The branch at the center: from the holder's ball where its region holds the
-                // center (the part of a region that could not be enclosed may lie outside), else
-                // followed there from the holder's center, the ball that reaches it becoming
-                // the holder.
-                let (center, index) = if balls[index as usize].region.contains(&region.c) {
-                    (balls[index as usize].branch_at(px, g, &region.c)?, index)
-                } else {
-                    let (center, reached) = follow(px, g, &balls[index as usize], region.c)?;
-                    balls.push(reached);
-                    (center, (balls.len() - 1) as u32)
-                };
-                let ball = if region.is_point() { None } else { enclose(px, g, &region, center) };
-                let enclosed = ball.and_then(|b| Some((b, frame(px, g, &b)?)));
-                (known.insert(&region, (center, enclosed)), index)
-            }
-        };
-        let (center, enclosed) = &known.entries[entry];
-        let Some((ball, v)) = enclosed else {
-            if region.is_point() {
-                let here = Sample::new(region.c, px.n.measures(&platform_axes(center)));
-                s.attain(px, &here, region.c);
-                left = left.max(goal.value(&here));
-                continue;
-            }
-            if !split_failed(&mut open, &region, upper, index, &mut failed, smallest) {
-                return None;
-            }
-            continue;
-        };
-        // The center's branch, as solved to rounding.
-        s.attain(px, &Sample::new(region.c, px.n.measures(&platform_axes(center))), region.c);
-        let span = quadratic::Span::new(region.r);
-        // A goal's own condition failing on the region (alpha below 90 deg, every rotation
-        // within 120 deg of the nominal) splits it, its ball holding the parts' centers.
-        let Some(model) = goal.model(px, &span, v, &s.tilt_direction(px, &region, v)) else {
-            balls.push(*ball);
-            if !split_failed(&mut open, &region, upper, (balls.len() - 1) as u32, &mut failed, smallest) {
-                return None;
-            }
-            continue;
-        };
-        let bound = model.upper(&span).min(upper);
-        if bound <= s.limit(goal) {
-            left = left.max(bound);
-            continue;
-        }
-        // The branch where the model points: the value it attains may close other regions.
-        let toward = model.toward(&region, px.eps());
-        if let Some(at) = sample(px, g, ball, toward) {
-            s.attain(px, &at, toward);
-        }
-        if bound <= s.limit(goal) {
-            left = left.max(bound);
-            continue;
-        }
-        balls.push(*ball);
-        let held = (balls.len() - 1) as u32;
-        let dropped = model.parts(&region, bound, s.limit(goal), |part, upper| {
-            open.push(ByUpper { upper, item: Part { region: part, holder: held } })
-        });
-        left = left.max(dropped);
-    }
-    None
+    let mut stage = Implicit { px, g, goal, s, known, balls: vec![*root], failed: 0 };
+    branch_bound::maximize(&mut stage, Region::whole(px.eps()), 0, budget)
 }
 
 /// A region that could not be enclosed or modelled, split into parts held by `holder` under
-/// its parent's bound `upper`; `false` where the search gives up instead (the region is
-/// already narrower than `smallest` on every axis, or more than [`MAX_FAILURES`] regions
-/// failed).
+/// its parent's bound `upper` (nothing closed: negative infinity); `None` where the search gives
+/// up instead (the region is already narrower than [`SMALLEST`] of `eps` on every axis, or more
+/// than [`MAX_FAILURES`] regions failed).
 fn split_failed(
-    open: &mut BinaryHeap<ByUpper<Part>>,
+    open: &mut Open<u32>,
     region: &Region,
     upper: f64,
     holder: u32,
     failed: &mut usize,
-    smallest: f64,
-) -> bool {
+    eps: f64,
+) -> Option<f64> {
     *failed += 1;
-    if !region.r.iter().any(|&r| r > smallest) || *failed > MAX_FAILURES {
-        return false;
+    if !region.r.iter().any(|&r| r > eps * SMALLEST) || *failed > MAX_FAILURES {
+        return None;
     }
-    open.extend(region.split().map(|region| ByUpper { upper, item: Part { region, holder } }));
-    true
+    open.split(region, upper, || holder);
+    Some(f64::NEG_INFINITY)
 }
 
 /// The pixel of `px`, a robot other than the Agile Eye: certified where both measures close

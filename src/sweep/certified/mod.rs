@@ -25,6 +25,7 @@
 //! the stages use the analyses, and those the enclosures, regions and samples.
 
 mod affine;
+mod branch_bound;
 mod cache;
 mod closed_form;
 mod crossing;
