@@ -6,61 +6,51 @@
 //!
 //! 1. `taylor/`: a second-order Taylor model of the DK at the nominal pose, over the whole
 //!    box, with proven remainders: where both maxima are proven at vertices, two DK solves.
-//! 2. `whole_box.rs`: the whole box's enclosure (`enclosure.rs`, `refine.rs`) and the
-//!    per-measure analyses (`tilt.rs`, `twist.rs`), which settle most of the rest.
-//! 3. `search.rs`: best-first branch and bound of each measure (the tilt, then the twist up
-//!    and down) on regions of the box (`region.rs`), bounded by their parents' linear
+//! 2. `joint_space/whole_box.rs`: the whole box's enclosure by continuation (`enclosure.rs`,
+//!    `refine.rs`) and the per-measure analyses (`tilt.rs`, `twist.rs`), which settle most of
+//!    the rest.
+//! 3. `joint_space/search.rs`: best-first branch and bound of each measure (the tilt, then the
+//!    twist up and down) on regions of the box (`region.rs`), bounded by their parents' linear
 //!    models (`model.rs`) and by their own enclosures, shared through `cache.rs`.
-//! 4. `closed_form.rs`: where those searches stop short, next to the singular curves, a
-//!    branch and bound on second-order Taylor models of the closed-form DK (`quadratic.rs`),
-//!    which need no continuation and hold however near a leg is to its singularity.
+//! 4. `branch_bound/`: where those searches stop short, next to the singular curves, the
+//!    best-first branch and bound of the goals (`goal.rs`) on second-order Taylor models
+//!    (`models/`) of the closed-form DK (`closed_form.rs`), which need no continuation and
+//!    hold however near a leg is to its singularity.
 //!
-//! A pixel of any other robot goes through stage 1, then `implicit.rs`, the general path's
-//! stage 4: a branch and bound on models of the DK's branch followed from the nominal, each
-//! region's branch proven by a contraction (balls, and boxes oriented by `oriented.rs`).
+//! A pixel of any other robot goes through stage 1, then stage 4 on models of the DK's branch
+//! followed from the nominal, each region's branch proven by a contraction (`implicit/`: balls,
+//! and boxes oriented by the Jacobian's near-null direction; witnesses of singularities in the
+//! box, `implicit/crossing.rs`).
 //!
 //! Every stage samples the DK through `pixel.rs` (the sweep's own solve, so that every
 //! method sees the same bits and calls the same pixels singular) and proves its inequalities
 //! with the margin of `margin.rs`. Dependencies run one way: this module uses the stages,
 //! the stages use the analyses, and those the enclosures, regions and samples.
 
-mod affine;
 mod branch_bound;
-mod cache;
 mod closed_form;
-mod crossing;
-mod enclosure;
 mod implicit;
+mod joint_space;
 mod margin;
-mod measure;
-mod model;
-mod oriented;
+mod models;
 mod pixel;
-mod quadratic;
-mod recycle;
-mod refine;
 mod region;
-mod search;
 mod taylor;
-mod tilt;
-mod truncated_box;
-mod twist;
-mod whole_box;
 
 use super::grid::Grid;
 use super::method::{Maximizer, PixelMax, Status};
 use super::nominal::{LeftAssemblyMode, Nominal};
 use crate::sweep::joint_box::vertex_index;
-use cache::EnclosureCache;
-use closed_form::Attained;
-use enclosure::Enclosure;
-use measure::Measure;
+use branch_bound::goal::Attained;
+use joint_space::cache::EnclosureCache;
+use joint_space::enclosure::Enclosure;
+use joint_space::measure::Measure;
+use joint_space::search::{Bracket, Goal, ascend, search};
+use joint_space::tilt::Tilt;
+use joint_space::twist::Twist;
+use joint_space::whole_box::{WholeBox, settle_whole_box};
 use pixel::Sampler;
 use region::Region;
-use search::{Bracket, Goal, ascend, search};
-use tilt::Tilt;
-use twist::Twist;
-use whole_box::{WholeBox, settle_whole_box};
 
 /// `--method certified`: proven maxima to a relative tolerance.
 #[derive(Clone, Copy, Debug)]
@@ -168,7 +158,7 @@ impl Certified {
     }
 }
 
-/// A pixel of a robot other than the Agile Eye (`implicit.rs`): certified, or unresolved with
+/// A pixel of a robot other than the Agile Eye (`implicit/`): certified, or unresolved with
 /// its values raised to the grid's; where not even the whole box can be enclosed, the grid's
 /// values, unresolved (a grid sample that fails makes the pixel singular, as for the grid).
 fn general_pixel(
@@ -184,7 +174,7 @@ fn general_pixel(
     if let Some(pixel) = settled.filter(PixelMax::is_certified) {
         return Ok(pixel);
     }
-    if let Some(witness) = crossing::witness(px, g) {
+    if let Some(witness) = implicit::crossing::witness(px, g) {
         return Ok(singular_in_box(px, witness));
     }
     match settled {

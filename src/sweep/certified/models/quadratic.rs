@@ -35,18 +35,18 @@
 //! `2^-53` that its handful of roundings can cost, so the model holds for the exact functions.
 
 use super::affine::Affine;
-use super::pixel::small_sin_cos;
+use crate::sweep::certified::pixel::small_sin_cos;
 
 /// Relative allowance for the roundings of one operation.
 const ROUNDING: f64 = 16.0 * f64::EPSILON;
 
 /// The symmetric Hessian's entries `[H00, H11, H22, H01, H02, H12]`.
-pub(super) type Hessian = [f64; 6];
+pub(crate) type Hessian = [f64; 6];
 
 /// `f(c + delta) = value + grad . delta + delta^T H delta / 2 + e`, `|e| <= rem`, on the
 /// region, with `lin` and `quad` the bounds of the linear and quadratic parts there.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Quad {
+pub(crate) struct Quad {
     pub value: f64,
     pub grad: [f64; 3],
     pub hess: Hessian,
@@ -64,12 +64,12 @@ impl Quad {
 }
 
 /// A vector of models.
-pub(super) type QuadVec = [Quad; 3];
+pub(crate) type QuadVec = [Quad; 3];
 
 /// The region a model lives on: its half-widths, and the weights of the Hessian's entries in
 /// the bound of a quadratic part, `[r0^2 / 2, r1^2 / 2, r2^2 / 2, r0 r1, r0 r2, r1 r2]`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Span {
+pub(crate) struct Span {
     pub r: [f64; 3],
     rr: Hessian,
 }
@@ -340,7 +340,7 @@ impl Span {
 }
 
 /// The value of the quadratic part at `delta`: `grad . delta + delta^T H delta / 2`.
-pub(super) fn quadratic_at(grad: &[f64; 3], h: &Hessian, d: &[f64; 3]) -> f64 {
+pub(crate) fn quadratic_at(grad: &[f64; 3], h: &Hessian, d: &[f64; 3]) -> f64 {
     let square = 0.5 * (h[0] * d[0] * d[0] + h[1] * d[1] * d[1] + h[2] * d[2] * d[2]);
     grad[0] * d[0]
         + grad[1] * d[1]
@@ -352,7 +352,7 @@ pub(super) fn quadratic_at(grad: &[f64; 3], h: &Hessian, d: &[f64; 3]) -> f64 {
 }
 
 /// `H d`.
-pub(super) fn hessian_times(h: &Hessian, d: &[f64; 3]) -> [f64; 3] {
+pub(crate) fn hessian_times(h: &Hessian, d: &[f64; 3]) -> [f64; 3] {
     [
         h[0] * d[0] + h[3] * d[1] + h[4] * d[2],
         h[3] * d[0] + h[1] * d[1] + h[5] * d[2],
@@ -361,7 +361,7 @@ pub(super) fn hessian_times(h: &Hessian, d: &[f64; 3]) -> [f64; 3] {
 }
 
 /// Row `j` of `|H|` times `r`: the most the slope along `j` moves on the region.
-pub(super) fn slope_spread(h: &Hessian, r: &[f64; 3], j: usize) -> f64 {
+pub(crate) fn slope_spread(h: &Hessian, r: &[f64; 3], j: usize) -> f64 {
     let row = match j {
         0 => [h[0], h[3], h[4]],
         1 => [h[3], h[1], h[5]],

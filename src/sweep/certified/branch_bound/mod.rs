@@ -1,6 +1,6 @@
 //! Best-first branch and bound over regions of the joint-error box: the driver of stage 4, for
 //! the Agile Eye (`closed_form.rs`, models of the closed-form DK) and for any other robot
-//! (`implicit.rs`, models of the branch proven by a contraction).
+//! (`implicit/`, models of the branch proven by a contraction).
 //!
 //! Regions wait in a queue ordered by an upper bound of the goal over them (their parent's at
 //! first). The region with the largest bound is analysed by the stage ([`Stage::analyse`]):
@@ -9,6 +9,8 @@
 //! largest bound left is at most the limit, with the largest bound of the regions closed on the
 //! way: that bounds the goal over the whole box. It gives up when its budget of regions is
 //! spent or when the stage does (a region that can be neither modelled nor split further).
+
+pub(crate) mod goal;
 
 use super::region::{ByUpper, Region};
 use std::collections::BinaryHeap;

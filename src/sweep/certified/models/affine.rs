@@ -19,14 +19,14 @@ const ROUNDING: f64 = 16.0 * f64::EPSILON;
 
 /// The region a model lives on: its half-widths.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Span {
+pub(crate) struct Span {
     pub r: [f64; 3],
 }
 
 /// `f(c + delta) = value + grad . delta + e`, `|e| <= rem`, on the region; `dev` bounds
 /// `|f - value|` there, `sum_j |grad_j| r_j + rem`, computed once.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Affine {
+pub(crate) struct Affine {
     pub value: f64,
     pub grad: [f64; 3],
     pub rem: f64,
@@ -106,7 +106,7 @@ impl Span {
 }
 
 /// A vector of models.
-pub(super) type AffineVec = [Affine; 3];
+pub(crate) type AffineVec = [Affine; 3];
 
 impl Span {
     #[inline(always)]

@@ -17,14 +17,14 @@
 //! the robot through a leg singularity. (`WITNESS_SINE` is some ten orders of magnitude above
 //! the rounding of the products of a solution exact to rounding.)
 
-use super::implicit::Path;
-use super::pixel::Sampler;
+use super::Path;
+use crate::sweep::certified::pixel::Sampler;
 use crate::sweep::joint_box::VERTEX_SIGNS;
 use crate::sweep::nominal::{GeneralLegs, WITNESS_SINE};
 
 /// A corner of the box whose sample fails and that is proven to drive the robot into a
 /// singularity (see the module), if there is one.
-pub(super) fn witness(px: &Sampler, g: &GeneralLegs) -> Option<[f64; 3]> {
+pub(crate) fn witness(px: &Sampler, g: &GeneralLegs) -> Option<[f64; 3]> {
     if !(g.min_product(&px.n.signs, &px.axes(&[0.0; 3]), &g.r0) >= WITNESS_SINE) {
         return None;
     }

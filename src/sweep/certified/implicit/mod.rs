@@ -36,13 +36,16 @@
 //! columns of `R` give the measures, the platform axes the leg products, which must stay at
 //! least the sweep's threshold (the branch in the working mode).
 
-use super::affine::{Affine, AffineVec, Span};
+pub(crate) mod crossing;
+pub(crate) mod oriented;
+
+use self::oriented::{Center, OrientedBox};
+use super::branch_bound::goal::{Attained, Goal, Search, any_normal};
 use super::branch_bound::{self, Open, SMALLEST, Stage};
-use super::closed_form::{Attained, Goal, Search, any_normal};
 use super::margin::MARGIN;
-use super::oriented::{Center, OrientedBox};
+use super::models::affine::{Affine, AffineVec, Span};
+use super::models::quadratic::{self, Quad, QuadVec};
 use super::pixel::{Sample, Sampler};
-use super::quadratic::{self, Quad, QuadVec};
 use super::region::Region;
 use crate::agile_eye::platform_axes;
 use crate::sweep::method::{PixelMax, Status};
@@ -61,7 +64,7 @@ const ROOT_HALVINGS: i32 = 4;
 
 /// The branch enclosed on a region: its value at the center and the ball it stays in.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Ball {
+pub(crate) struct Ball {
     region: Region,
     center: Rotation3<f64>,
     rho: f64,
@@ -106,7 +109,7 @@ fn spectral_bound(m: &Matrix3<f64>) -> f64 {
 }
 
 /// The contraction on `region` around the branch's value `center` at its center, if it holds.
-pub(super) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Rotation3<f64>) -> Option<Ball> {
+pub(crate) fn enclose(px: &Sampler, g: &GeneralLegs, region: &Region, center: Rotation3<f64>) -> Option<Ball> {
     let w = px.axes(&region.c);
     let (residual, j0) = g.closure.at(&center, &w);
     let y_matrix = j0.try_inverse()?;
@@ -332,7 +335,7 @@ fn first_order_frame(px: &Sampler, g: &GeneralLegs, span: &Span, ball: &Ball) ->
 impl Ball {
     /// The branch at `offsets` of the ball's region: Newton's solution from its center,
     /// accepted only inside the ball (where the solution is unique, so the branch's).
-    pub(super) fn branch_at(&self, px: &Sampler, g: &GeneralLegs, offsets: &[f64; 3]) -> Option<Rotation3<f64>> {
+    pub(crate) fn branch_at(&self, px: &Sampler, g: &GeneralLegs, offsets: &[f64; 3]) -> Option<Rotation3<f64>> {
         let w = px.axes(offsets);
         newton(px, g, &w, &self.center, &self.y_matrix).filter(|r| match &self.oriented {
             None => angle(&self.center, r) <= self.rho * (1.0 - MARGIN),
@@ -359,7 +362,7 @@ const SHORTEST_STEP: f64 = 1.0 / 4096.0;
 /// offsets, the branch there and the ball of the region that reached it (which holds the
 /// point). It ends at `t = 1`, or earlier where a step shorter than [`SHORTEST_STEP`] still
 /// fails.
-pub(super) struct Path<'a> {
+pub(crate) struct Path<'a> {
     px: &'a Sampler<'a>,
     g: &'a GeneralLegs,
     from: [f64; 3],
@@ -373,7 +376,7 @@ pub(super) struct Path<'a> {
 impl<'a> Path<'a> {
     /// The path from `from`, where the branch is `branch`, to `to`, in steps of at most
     /// [`FIRST_STEP`].
-    pub(super) fn new(
+    pub(crate) fn new(
         px: &'a Sampler<'a>,
         g: &'a GeneralLegs,
         from: [f64; 3],
@@ -595,7 +598,7 @@ fn split_failed(
 /// The pixel of `px`, a robot other than the Agile Eye: certified where both measures close
 /// within `tol`, unresolved (with the values attained) elsewhere; `None` where not even the
 /// whole box can be enclosed.
-pub(super) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> Option<PixelMax> {
+pub(crate) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> Option<PixelMax> {
     // The whole box's ball, or else that of the largest box about the nominal of half, a
     // quarter ... of its size that can be enclosed: the search follows the branch from it to
     // the centers of the regions it does not hold.
@@ -640,7 +643,7 @@ mod tests {
 
     /// The Agile Eye's geometry as a robot file: the general path, whose branch next to the
     /// serial singularities `v_i = -u_i` of the slice sigma = 120 deg has gains in the hundreds.
-    const AGILE_EYE_SYMMETRIC: &str = include_str!("../../../tests/common/agile-eye-symmetric.toml");
+    const AGILE_EYE_SYMMETRIC: &str = include_str!("../../../../tests/common/agile-eye-symmetric.toml");
 
     #[test]
     fn the_second_order_model_holds_the_branch_and_is_tighter_than_the_first() {

@@ -7,14 +7,14 @@
 //! the next (`recycle.rs`).
 
 use super::enclosure::{Enclosure, enclose};
-use super::pixel::Sampler;
 use super::recycle;
-use super::region::Region;
+use crate::sweep::certified::pixel::Sampler;
+use crate::sweep::certified::region::Region;
 use std::cell::Cell;
 
 /// The enclosures of one pixel's regions.
 #[derive(Default)]
-pub(super) struct EnclosureCache {
+pub(crate) struct EnclosureCache {
     /// `index + 1` of an entry, 0 for an empty slot; allocated on first use.
     slots: Vec<u32>,
     entries: Vec<CacheEntry>,

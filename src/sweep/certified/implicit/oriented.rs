@@ -50,7 +50,7 @@
 //! solution `V z*` with `z*` in `Z`, continuous in `q`, and `|z* - T(0)|_k = |T(z*) - T(0)|_k
 //! <= (K rho)_k`. The half-widths are found by iterating `rho <- 1.1 (t + K rho)` from `2 t`.
 
-use super::margin::MARGIN;
+use crate::sweep::certified::margin::MARGIN;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Iterations of the half-widths before the box is given up.
@@ -60,7 +60,7 @@ const THETA_MAX: f64 = 0.3;
 
 /// The box where the contraction holds, in the frame of the columns of `v`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct OrientedBox {
+pub(crate) struct OrientedBox {
     pub v: Matrix3<f64>,
     /// Half-widths `rho_k` along `V_k`, and the bounds `(K rho)_k` of `|z* - T(0)|_k`.
     pub radii: [f64; 3],
@@ -74,7 +74,7 @@ pub(super) struct OrientedBox {
 /// What the contraction needs at the region's center: the branch's platform axes
 /// `x_i = R_c v_i'`, the intermediate axes `w_i(c)`, their parts `p_i` normal to `u_i` and
 /// `u_i x w_i`, the residual `G(0, c)`, `J0` and its inverse, and the bounds `g_i`.
-pub(super) struct Center<'a> {
+pub(crate) struct Center<'a> {
     pub x: [Vector3<f64>; 3],
     pub w: &'a [Vector3<f64>; 3],
     pub p: [Vector3<f64>; 3],

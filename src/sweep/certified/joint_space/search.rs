@@ -13,12 +13,12 @@
 
 use super::cache::EnclosureCache;
 use super::enclosure::Enclosure;
-use super::margin::MARGIN;
 use super::measure::{Analysis, Measure};
-use super::pixel::Sampler;
 use super::recycle;
 use super::refine::refine;
-use super::region::{ByUpper, Region};
+use crate::sweep::certified::margin::MARGIN;
+use crate::sweep::certified::pixel::Sampler;
+use crate::sweep::certified::region::{ByUpper, Region};
 use crate::sweep::nominal::LeftAssemblyMode;
 use std::cell::Cell;
 use std::collections::BinaryHeap;
@@ -33,7 +33,7 @@ const REFINE_WITHIN: f64 = 0.1;
 /// The result of one measure's search, in the measure's units: `lower` attained at `at`,
 /// `upper` proven; `converged` where `upper` is within the tolerance of `lower`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Bracket {
+pub(crate) struct Bracket {
     pub lower: f64,
     pub at: [f64; 3],
     pub upper: f64,
@@ -42,7 +42,7 @@ pub(super) struct Bracket {
 
 /// What a search may spend and must reach.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Goal {
+pub(crate) struct Goal {
     /// Largest number of regions analysed.
     pub budget: usize,
     /// Relative gap, in radians, at which the attained value is certified.
@@ -54,7 +54,7 @@ pub(super) struct Goal {
 /// Maximises `measure` over the box of `px`, from the whole box's enclosure `root` (`None`
 /// where that fails), sharing enclosures through `cache`; it stops, unconverged, once a
 /// sample proves the box to hold a singularity ([`Sampler::witness`]).
-pub(super) fn search<M: Measure>(
+pub(crate) fn search<M: Measure>(
     px: &Sampler,
     cache: &mut EnclosureCache,
     root: Option<&Enclosure>,
@@ -246,7 +246,7 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
 /// derivative along the axes, a point no lower than its two neighbours `h` away along an
 /// axis is within `curvature h^2` of the largest value between them, so the ascent stops
 /// once that is below `ASCENT_GAIN` of the value (and at `ASCENT_LAST_STEP eps` at the latest).
-pub(super) fn ascend<M: Measure>(px: &Sampler, start: Bracket, measure: &M, curvature: f64) -> Bracket {
+pub(crate) fn ascend<M: Measure>(px: &Sampler, start: Bracket, measure: &M, curvature: f64) -> Bracket {
     let eps = px.eps();
     let (mut at, mut best) = (start.at, start.lower);
     let mut h = eps * ASCENT_FIRST_STEP;

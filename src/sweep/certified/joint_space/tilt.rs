@@ -16,18 +16,18 @@
 //! `sin alpha` are bounds on alpha.
 
 use super::enclosure::Enclosure;
-use super::margin::MARGIN;
 use super::measure::{Analysis, Measure, diagonal};
 use super::model::{LinearModel, ModelKind, remainder, variation};
-use super::pixel::{Sample, Sampler};
-use super::region::Region;
 use super::truncated_box::{self, Cut};
+use crate::sweep::certified::margin::MARGIN;
+use crate::sweep::certified::pixel::{Sample, Sampler};
+use crate::sweep::certified::region::Region;
 use crate::sweep::nominal::LeftAssemblyMode;
 use nalgebra::Vector3;
 use std::f64::consts::FRAC_PI_2;
 
 /// The tilt, measured by `sin alpha`.
-pub(super) struct Tilt;
+pub(crate) struct Tilt;
 
 /// The relative sides `lambda` of the corner cubes tried, in order. Half the region's width
 /// settles almost every region that can be settled this way; a tenth settles a few more

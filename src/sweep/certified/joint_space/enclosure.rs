@@ -25,22 +25,22 @@
 //! **What it relies on.** The sampler's closed-form DK at the center; the margin of
 //! `margin.rs` on every inequality.
 
-use super::margin::MARGIN;
-use super::pixel::{Configuration, Sampler};
-use super::region::Region;
 use crate::agile_eye::jacobian::{a_matrix, b_diagonal};
+use crate::sweep::certified::margin::MARGIN;
+use crate::sweep::certified::pixel::{Configuration, Sampler};
+use crate::sweep::certified::region::Region;
 use crate::sweep::nominal::Nominal;
 use nalgebra::{Matrix3, Vector3};
 
-pub(super) const SQRT3: f64 = 1.732_050_807_568_877_2;
+pub(crate) const SQRT3: f64 = 1.732_050_807_568_877_2;
 
 /// The region could not be enclosed: its center is singular, or the continuation fails (the
 /// region is too large for its distance to a singularity).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) struct NotEnclosed;
+pub(crate) struct NotEnclosed;
 
 /// The kinematics on a region: the center's configuration and Jacobian, and the bounds.
-pub(super) struct Enclosure {
+pub(crate) struct Enclosure {
     pub center: Configuration,
     /// `omega_j = J e_j` at the center.
     pub omega: [Vector3<f64>; 3],
@@ -58,7 +58,7 @@ pub(super) struct Enclosure {
 
 /// The continuation's bounds: how far the region's configurations are from the center's.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Reach {
+pub(crate) struct Reach {
     /// `A(c)^-1`, `a0 >= |A(c)^-1|` and `a >= |A^-1|` anywhere on the region.
     pub inv: Matrix3<f64>,
     pub a0: f64,
@@ -73,7 +73,7 @@ pub(super) struct Reach {
 
 /// The balls of the columns `omega_j = J e_j` and of `y_jk` (see `refine.rs`).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct OmegaBall {
+pub(crate) struct OmegaBall {
     /// `|omega_j - omega_j(c)| <= rho` on the region, for every `j`.
     pub rho: f64,
     /// `|omega_j| <= sup[j]` on the region.
@@ -87,7 +87,7 @@ pub(super) struct OmegaBall {
 /// with `S = sum_i v_i x v0_i`, `U = sum_i v_i x (d0 x v0_i)`: values at the center, radii
 /// (`rho_*`) and sups on the region.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct TwistBall {
+pub(crate) struct TwistBall {
     pub s_c: Vector3<f64>,
     pub u_c: Vector3<f64>,
     pub rho_s: f64,
@@ -107,7 +107,7 @@ pub(super) struct TwistBall {
 }
 
 /// The enclosure of `region`, with norm bounds of the second derivatives.
-pub(super) fn enclose(px: &Sampler, region: &Region) -> Result<Enclosure, NotEnclosed> {
+pub(crate) fn enclose(px: &Sampler, region: &Region) -> Result<Enclosure, NotEnclosed> {
     let center = px.configuration(region.c).map_err(|_| NotEnclosed)?;
     let inv = a_matrix(&center.w, &center.v).try_inverse().ok_or(NotEnclosed)?;
     let b = b_diagonal(&center.w, &center.v);
@@ -168,7 +168,7 @@ impl Reach {
 /// `sin theta`, and whose second has rows of norm at most `theta^2 / 2`. (The rows' norms
 /// alone would give `|r| + sqrt3 rot`: next to a singularity the continuation then fails on
 /// boxes `sqrt3` times smaller.)
-pub(super) fn a_change(rn: f64, rot: f64) -> f64 {
+pub(crate) fn a_change(rn: f64, rot: f64) -> f64 {
     rn + rot + SQRT3 * rot * rot
 }
 
@@ -291,12 +291,12 @@ fn spectral_norm_bound(m: &Matrix3<f64>) -> f64 {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
+pub(crate) mod tests {
     //! The enclosures against the DK itself and its finite differences: every bound must
     //! hold at every sampled point of its region, and the fine bounds stay close to the truth.
     use super::*;
     use crate::robot::WorkingMode;
-    use crate::sweep::certified::refine::refine;
+    use crate::sweep::certified::joint_space::refine::refine;
     use crate::sweep::{Raster, nominal_at};
     use crate::tilt_torsion::TiltTorsion;
     use rand::{Rng, SeedableRng, rngs::StdRng};

@@ -11,16 +11,16 @@
 //! axis fixed the maximum is attained at a vertex, exactly.
 
 use super::enclosure::Enclosure;
-use super::margin::MARGIN;
 use super::measure::{Analysis, Measure, diagonal};
 use super::model::{LinearModel, ModelKind, remainder, variation};
-use super::pixel::{Sample, Sampler};
-use super::region::Region;
+use crate::sweep::certified::margin::MARGIN;
+use crate::sweep::certified::pixel::{Sample, Sampler};
+use crate::sweep::certified::region::Region;
 use crate::sweep::nominal::LeftAssemblyMode;
 
 /// `sign tau`, `sign = +-1`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Twist {
+pub(crate) struct Twist {
     sign: f64,
 }
 
@@ -81,6 +81,6 @@ impl Measure for Twist {
 
 /// The free axes of `region` along which the twist is monotone: where `d tau / d delta_j`
 /// is farther from zero at the center than it varies on the region.
-pub(super) fn monotone_axes(e: &Enclosure, region: &Region) -> [bool; 3] {
+pub(crate) fn monotone_axes(e: &Enclosure, region: &Region) -> [bool; 3] {
     std::array::from_fn(|j| region.r[j] > 0.0 && e.grad_tau[j].abs() > variation(&e.ht, &region.r, j) * (1.0 + MARGIN))
 }

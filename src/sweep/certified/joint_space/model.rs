@@ -3,7 +3,7 @@
 //! subregion: most children of a split region are shown this way to lie below what is
 //! attained elsewhere.
 
-use super::region::Region;
+use crate::sweep::certified::region::Region;
 use crate::sweep::joint_box::VERTEX_SIGNS;
 use nalgebra::Vector3;
 
@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 /// `t + g . (delta - c) + rem` bounds the signed twist ([`ModelKind::Linear`]), on the region
 /// whose center is `c`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct LinearModel {
+pub(crate) struct LinearModel {
     pub c: [f64; 3],
     pub rem: f64,
     pub kind: ModelKind,
@@ -19,7 +19,7 @@ pub(super) struct LinearModel {
 
 /// The model's linear part.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum ModelKind {
+pub(crate) enum ModelKind {
     /// The norm of an affine map to the plane normal to `d0`.
     Norm { x: Vector3<f64>, m: [Vector3<f64>; 3] },
     /// An affine function.
@@ -63,11 +63,11 @@ impl LinearModel {
 
 /// `sum_jk m_jk r_j r_k / 2`: the remainder of a first-order model on a region of
 /// half-widths `r`, for `m` bounding the second derivatives there.
-pub(super) fn remainder(m: &[[f64; 3]; 3], r: &[f64; 3]) -> f64 {
+pub(crate) fn remainder(m: &[[f64; 3]; 3], r: &[f64; 3]) -> f64 {
     0.5 * (0..3).map(|j| r[j] * (0..3).map(|k| m[j][k] * r[k]).sum::<f64>()).sum::<f64>()
 }
 
 /// `sum_k m_jk r_k`: how much the derivative along axis `j` varies on the region.
-pub(super) fn variation(m: &[[f64; 3]; 3], r: &[f64; 3], j: usize) -> f64 {
+pub(crate) fn variation(m: &[[f64; 3]; 3], r: &[f64; 3], j: usize) -> f64 {
     (0..3).map(|k| m[j][k] * r[k]).sum()
 }

@@ -6,24 +6,24 @@
 
 use super::enclosure::{Enclosure, enclose};
 use super::measure::Measure;
-use super::pixel::Sampler;
 use super::refine::refine;
-use super::region::Region;
 use super::tilt::Tilt;
 use super::twist;
+use crate::sweep::certified::pixel::Sampler;
+use crate::sweep::certified::region::Region;
 use crate::sweep::method::{PixelMax, Status};
 
 /// What the whole box gives: the pixel, or the enclosure the search starts from (`None`
 /// where it fails). Built once per pixel and moved once: boxing the enclosure would cost an
 /// allocation per pixel.
 #[allow(clippy::large_enum_variant)]
-pub(super) enum WholeBox {
+pub(crate) enum WholeBox {
     Settled(PixelMax),
     Open(Option<Enclosure>),
 }
 
 /// The whole box of `px`, settled or open.
-pub(super) fn settle_whole_box(px: &Sampler) -> WholeBox {
+pub(crate) fn settle_whole_box(px: &Sampler) -> WholeBox {
     let Ok(mut root) = enclose(px, &Region::whole(px.eps())) else {
         return WholeBox::Open(None);
     };

@@ -6,14 +6,14 @@ use std::cell::Cell;
 use std::thread::LocalKey;
 
 /// A thread-local slot of spare buffers of type `T`.
-pub(super) type Spare<T> = LocalKey<Cell<Option<T>>>;
+pub(crate) type Spare<T> = LocalKey<Cell<Option<T>>>;
 
 /// This thread's spare buffers, or new ones.
-pub(super) fn take<T: Default>(spare: &'static Spare<T>) -> T {
+pub(crate) fn take<T: Default>(spare: &'static Spare<T>) -> T {
     spare.with(Cell::take).unwrap_or_default()
 }
 
 /// Keeps `buffers`, already emptied by the caller, for this thread's next pixel.
-pub(super) fn give_back<T>(spare: &'static Spare<T>, buffers: T) {
+pub(crate) fn give_back<T>(spare: &'static Spare<T>, buffers: T) {
     spare.with(|cell| cell.set(Some(buffers)));
 }

@@ -12,13 +12,13 @@
 //! with `S = sum_i v_i x v0_i`, and likewise `T` with `U = sum_i v_i x (d0 x v0_i)` and `D`.
 
 use super::enclosure::Enclosure;
-use super::margin::MARGIN;
 use crate::agile_eye::base_axis;
+use crate::sweep::certified::margin::MARGIN;
 use crate::sweep::nominal::Nominal;
 use nalgebra::Vector3;
 
 /// Replaces the norm bounds of `e` by the finer ones.
-pub(super) fn refine(n: &Nominal, e: &mut Enclosure) {
+pub(crate) fn refine(n: &Nominal, e: &mut Enclosure) {
     let dots = Dots::of(n, e);
     let r = e.reach.r;
     let (mut hd, mut ht) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);

@@ -12,7 +12,7 @@
 
 /// Which corner cubes are cut off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Cut {
+pub(crate) enum Cut {
     /// The cube at the candidate vertex only.
     Best,
     /// The cubes at the candidate vertex and at the opposite one.
@@ -22,10 +22,10 @@ pub(super) enum Cut {
 }
 
 /// A per-axis index into `[-1, -keep, keep, 1]`.
-pub(super) type Point = [u8; 3];
+pub(crate) type Point = [u8; 3];
 
 /// The points to check for a cut and the free axes `free` (bit `j` set where axis `j` is free).
-pub(super) fn points(cut: Cut, free: usize) -> &'static [Point] {
+pub(crate) fn points(cut: Cut, free: usize) -> &'static [Point] {
     let (points, count) = &TABLE[cut as usize][free];
     &points[..*count]
 }

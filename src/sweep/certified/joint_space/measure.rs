@@ -4,13 +4,13 @@
 
 use super::enclosure::Enclosure;
 use super::model::LinearModel;
-use super::pixel::{Sample, Sampler};
-use super::region::Region;
+use crate::sweep::certified::pixel::{Sample, Sampler};
+use crate::sweep::certified::region::Region;
 use crate::sweep::nominal::LeftAssemblyMode;
 
 /// What one analysis of a region gives for one measure, in the measure's own units.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Analysis {
+pub(crate) struct Analysis {
     /// Proven upper bound on the region.
     pub upper: f64,
     /// The measure at `at`, a point of the region, and that point.
@@ -33,7 +33,7 @@ impl Analysis {
 }
 
 /// A measure being maximised over the box.
-pub(super) trait Measure {
+pub(crate) trait Measure {
     /// Bounds the measure on `region` from its enclosure `e`, attains a value there, and
     /// settles or reduces the region where it can; where the bound is at most `prune` (the
     /// region cannot hold a maximum the search still needs), only the bound. `Err` where a
@@ -55,6 +55,6 @@ pub(super) trait Measure {
 }
 
 /// The largest diagonal entry of a bound of second derivatives.
-pub(super) fn diagonal(h: &[[f64; 3]; 3]) -> f64 {
+pub(crate) fn diagonal(h: &[[f64; 3]; 3]) -> f64 {
     h[0][0].max(h[1][1]).max(h[2][2])
 }
