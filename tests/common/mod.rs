@@ -35,3 +35,23 @@ pub fn random_small_rotation(rng: &mut StdRng, max_angle: f64) -> Rotation3<f64>
     let axis = random_unit(rng);
     Rotation3::from_axis_angle(&axis, rng.random_range(0.0..=max_angle))
 }
+
+/// A robot of the symmetric form with parameters drawn at random (link angles 40 to 110 deg,
+/// cones 0 to 75 and 15 to 80 deg, the platform's offset -90 to 90 deg), drawn again until the
+/// robot file's checks accept it; with its file's text.
+pub fn random_design(rng: &mut StdRng, name: &str) -> (rotacc::robot::Robot, String) {
+    loop {
+        let text = format!(
+            "name = \"{name}\"\n[symmetric]\nalpha1_deg = {:.4}\nalpha2_deg = {:.4}\nbase_cone_deg = {:.4}\n\
+             platform_cone_deg = {:.4}\nplatform_offset_deg = {:.4}\n",
+            rng.random_range(40.0..110.0),
+            rng.random_range(40.0..110.0),
+            rng.random_range(0.0..75.0),
+            rng.random_range(15.0..80.0),
+            rng.random_range(-90.0..90.0),
+        );
+        if let Ok(robot) = rotacc::robot::file::parse(&text, name) {
+            return (robot, text);
+        }
+    }
+}

@@ -84,7 +84,7 @@ impl Maximizer for Certified {
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let px = Sampler::new(n);
         if let Some(g) = &n.general {
-            return general_pixel(&px, g, self.tol, self.budget);
+            return Ok(general_pixel(&px, g, self.tol, self.budget));
         }
         if let Some(pixel) = taylor::settle(&px) {
             return Ok(pixel);
@@ -158,33 +158,26 @@ impl Certified {
     }
 }
 
-/// A pixel of a robot other than the Agile Eye (`implicit/`): certified, or unresolved with
-/// its values raised to the grid's; where not even the whole box can be enclosed, the grid's
-/// values, unresolved (a grid sample that fails makes the pixel singular, as for the grid).
-fn general_pixel(
-    px: &Sampler,
-    g: &crate::sweep::nominal::GeneralLegs,
-    tol: f64,
-    budget: usize,
-) -> Result<PixelMax, LeftAssemblyMode> {
+/// A pixel of a robot other than the Agile Eye (`implicit/`): certified, singular in the box
+/// where a witness proves it, or unresolved with its values raised to the grid's (where not even
+/// the whole box can be enclosed, the grid's values, or the nominal's zero where a grid sample
+/// fails: the pixel's nominal is regular, and no sample proves a singularity in its box).
+fn general_pixel(px: &Sampler, g: &crate::sweep::nominal::GeneralLegs, tol: f64, budget: usize) -> PixelMax {
     if let Some(pixel) = taylor::settle(px) {
-        return Ok(pixel);
+        return pixel;
     }
     let settled = implicit::settle(px, g, tol, budget);
     if let Some(pixel) = settled.filter(PixelMax::is_certified) {
-        return Ok(pixel);
+        return pixel;
     }
     if let Some(witness) = implicit::crossing::witness(px, g) {
-        return Ok(singular_in_box(px, witness));
+        return singular_in_box(px, witness);
     }
     match settled {
-        Some(pixel) => Ok(raised_to_grid(px, pixel)),
+        Some(pixel) => raised_to_grid(px, pixel),
         None => {
-            let grid = Grid { samples: GRID_FLOOR }.maximize(px.n)?;
-            let unbounded = |e: crate::sweep::Extremum| (e.value, e.offsets, f64::INFINITY);
-            let mut pixel = px.result(unbounded(grid.alpha), unbounded(grid.beta), Status::Unresolved);
-            pixel.evaluations += grid.evaluations;
-            Ok(pixel)
+            let nominal = (0.0, [0.0; 3], f64::INFINITY);
+            unresolved(px, nominal, nominal)
         }
     }
 }
