@@ -116,6 +116,7 @@ fn dense_sampling_never_beats_the_upper_bound() {
         checked >= 60 && bisected >= 5 && near >= 20,
         "only {checked} pixels checked, {bisected} of them bisected, {near} next to hard ones"
     );
+    assert_eq!(rotacc::sweep::certified::contradictions(), 0, "a sample above a proven bound");
 }
 
 #[test]
@@ -295,6 +296,7 @@ fn dense_sampling_next_to_singular_boxes_never_beats_the_upper_bound() {
         }
     }
     assert!(checked >= 200, "only {checked} certified pixels near singular boxes");
+    assert_eq!(rotacc::sweep::certified::contradictions(), 0, "a sample above a proven bound");
 }
 
 #[test]

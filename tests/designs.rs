@@ -54,4 +54,5 @@ fn a_pixel_is_singular_only_where_its_nominal_is() {
     }
     assert!(valid > 3000 && failed_samples > 0, "{valid} valid, {failed_samples} with a failed grid sample");
     eprintln!("{valid} valid, {singular} singular, {failed_samples} valid with a failed grid sample");
+    assert_eq!(rotacc::sweep::certified::contradictions(), 0, "a sample above a proven bound");
 }

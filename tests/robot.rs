@@ -906,6 +906,7 @@ mod certified {
             }
             assert!(closest < 1e-4, "{}: no sample within the tolerance of its bound: {closest:e}", robot.name);
         }
+        assert_eq!(rotacc::sweep::certified::contradictions(), 0, "a sample above a proven bound");
     }
 }
 

@@ -27,7 +27,7 @@
 
 use super::branch_bound::goal::{Attained, Goal, Search, Settled, any_normal, values};
 use super::branch_bound::{self, Open, SMALLEST, Stage};
-use super::margin::MARGIN;
+use super::margin::{MARGIN, at_least};
 use super::models::quadratic::{Quad, QuadVec, Span};
 use super::pixel::Sampler;
 use super::region::Region;
@@ -177,13 +177,13 @@ pub(super) fn settle(px: &Sampler, alpha: Attained, beta: Attained, tol: f64, bu
     let alpha_upper = maximize(px, Goal::Tilt, &mut s, budget, whole_box.as_ref())?;
     let beta_upper = maximize(px, Goal::Twist, &mut s, budget, whole_box.as_ref())?;
     // The tilt's limit may have been met before a later goal's sample raised alpha.
-    let alpha_upper = alpha_upper.max(s.alpha.value);
+    let alpha_upper = at_least(alpha_upper, s.alpha.value);
     if !(alpha_upper <= s.alpha.value * (1.0 + tol)) {
         return None;
     }
     Some(Settled {
         alpha: (s.alpha.value, s.alpha.at, alpha_upper),
-        beta: (s.beta.value, s.beta.at, beta_upper.max(s.beta.value)),
+        beta: (s.beta.value, s.beta.at, at_least(beta_upper, s.beta.value)),
     })
 }
 

@@ -49,6 +49,8 @@ use joint_space::search::{Bracket, Goal, ascend, search};
 use joint_space::tilt::Tilt;
 use joint_space::twist::Twist;
 use joint_space::whole_box::{WholeBox, settle_whole_box};
+use margin::at_least;
+pub use margin::contradictions;
 use pixel::Sampler;
 use region::Region;
 
@@ -137,12 +139,12 @@ impl Certified {
         // Twisting the other way matters only if it can beat the first way.
         let minus = if minus.upper > plus.lower { polish(px, root, minus, &Twist::DOWN) } else { minus };
         let beta = if minus.lower > plus.lower { minus } else { plus };
-        let beta_upper = plus.upper.max(minus.upper).max(beta.lower);
+        let beta_upper = at_least(plus.upper.max(minus.upper), beta.lower);
         let beta_converged = beta_upper <= beta.lower * (1.0 + self.tol);
         // Where nothing was attained (every sample failed), the nominal's zero.
         let alpha_at = if a.lower.is_finite() { a.at } else { [0.0; 3] };
         let alpha_lower = px.sample(alpha_at).map_or(0.0, |s| s.alpha());
-        let alpha_upper = if a.upper <= a.lower { alpha_lower } else { Tilt.radians(a.upper).max(alpha_lower) };
+        let alpha_upper = if a.upper <= a.lower { alpha_lower } else { at_least(Tilt.radians(a.upper), alpha_lower) };
         let (alpha, beta) = ((alpha_lower, alpha_at, alpha_upper), (beta.lower.max(0.0), beta.at, beta_upper));
         if a.converged && beta_converged {
             return px.result(alpha, beta, Status::Certified);
@@ -250,7 +252,7 @@ fn uphill(px: &Sampler, root: Option<&Enclosure>, m: (f64, [f64; 3], f64), is_ti
         let b = polish(px, root, Bracket { lower: way.value(&s), at, upper, converged: true }, &way);
         (b.lower, b.at)
     };
-    (value, at, upper.max(value))
+    (value, at, at_least(upper, value))
 }
 
 /// Where a search closed its gap but did not prove its maximum at a point, its attained

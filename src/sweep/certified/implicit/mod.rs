@@ -42,7 +42,7 @@ pub(crate) mod oriented;
 use self::oriented::{Center, OrientedBox};
 use super::branch_bound::goal::{Attained, Goal, Search, any_normal};
 use super::branch_bound::{self, Open, SMALLEST, Stage};
-use super::margin::MARGIN;
+use super::margin::{MARGIN, at_least};
 use super::models::affine::{Affine, AffineVec, Span};
 use super::models::quadratic::{self, Quad, QuadVec};
 use super::pixel::{Sample, Sampler};
@@ -625,7 +625,8 @@ pub(crate) fn settle(px: &Sampler, g: &GeneralLegs, tol: f64, budget: usize) -> 
     let alpha_upper = maximize(px, g, &root, Goal::Tilt, &mut s, budget, &mut known);
     let beta_upper = alpha_upper.and_then(|_| maximize(px, g, &root, Goal::Twist, &mut s, budget, &mut known));
     let (alpha, beta) = (s.alpha, s.beta);
-    let settled = |upper: Option<f64>, value: f64| upper.filter(|u| *u <= value * (1.0 + tol)).map(|u| u.max(value));
+    let settled =
+        |upper: Option<f64>, value: f64| upper.filter(|u| *u <= value * (1.0 + tol)).map(|u| at_least(u, value));
     let (a, b) = (settled(alpha_upper, alpha.value), settled(beta_upper, beta.value));
     let status = if a.is_some() && b.is_some() { Status::Certified } else { Status::Unresolved };
     let upper = |u: Option<f64>| u.unwrap_or(f64::INFINITY);

@@ -16,7 +16,7 @@ use super::enclosure::Enclosure;
 use super::measure::{Analysis, Measure};
 use super::recycle;
 use super::refine::refine;
-use crate::sweep::certified::margin::MARGIN;
+use crate::sweep::certified::margin::{MARGIN, at_least};
 use crate::sweep::certified::pixel::Sampler;
 use crate::sweep::certified::region::{ByUpper, Region};
 use crate::sweep::nominal::LeftAssemblyMode;
@@ -219,8 +219,9 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
         }
     }
 
-    /// The bracket: the largest bound still open (if any) against the attained value. Where
-    /// the gap is not closed, the attained value is raised to the corners' (the grid's ends).
+    /// The bracket: the largest bound still open (if any) against the attained value (the
+    /// regions settled exactly attain at most that value). Where the gap is not closed, the
+    /// attained value is raised to the corners' (the grid's ends), which the bound holds.
     fn finish(mut self) -> Bracket {
         let best = self.best;
         let Some(top_upper) = self.open.peek_upper() else {
@@ -236,7 +237,7 @@ impl<'a, M: Measure> BranchAndBound<'a, M> {
                 self.best.at = sample.offsets;
             }
         }
-        Bracket { upper: top_upper.max(self.best.lower), converged: false, ..self.best }
+        Bracket { upper: at_least(top_upper.max(best.lower), self.best.lower), converged: false, ..self.best }
     }
 }
 
@@ -272,7 +273,7 @@ pub(crate) fn ascend<M: Measure>(px: &Sampler, start: Bracket, measure: &M, curv
             h /= 2.0;
         }
     }
-    Bracket { lower: best, at, upper: start.upper.max(best), ..start }
+    Bracket { lower: best, at, upper: at_least(start.upper, best), ..start }
 }
 
 /// The ascent's first step, its last, and the relative gain below which it stops, as
