@@ -56,7 +56,7 @@ pub fn about_markdown(parameters: &Parameters, raster: &Raster, scales: &ColorSc
              Every valid pixel has a status, counted in `stats/*_pixels` and drawn on the mask: certified (gap within \
              {tol:e}); singular in the box (magenta: some joint error of the box drives the robot through a \
              singularity, so there is no finite maximum; the map shows the largest corner or grid value); or \
-             unresolved (hatched: the gap stays open next to a singularity; the map shows at least the 11³ grid's value). \
+             unresolved (hatched: the gap stays open next to a singularity; the map shows the largest value proven on the branch, for the Agile Eye at least the 11³ grid's). \
              The argmax class of a pixel not certified is left blank.\n"
         ),
         _ => String::new(),

@@ -45,8 +45,8 @@ impl Best {
 /// The paper's method: `samples` values per joint, both ends included, `samples^3`
 /// direct-kinematics solves per pixel. The `3 samples` intermediate axes are computed
 /// once per pixel, not per sample. For a robot other than the Agile Eye, each sample is solved
-/// by continuation from the last ([`Nominal::solve_near`]): a grid step from its solution, not
-/// the box's half-width from the nominal, and on the branch that reaches it.
+/// by continuation from the last ([`Nominal::solve_near`]), the first from the nominal: on the
+/// branch followed from the nominal, or the pixel has no value (as where a sample fails).
 #[derive(Clone, Copy, Debug)]
 pub struct Grid {
     /// Values per joint, at least 2.
@@ -73,7 +73,8 @@ impl Maximizer for Grid {
         let (w1, w2, w3) = (axes(0), axes(1), axes(2));
         let mut best = Best::new();
         if let Some(g) = &nominal.general {
-            return continued(nominal, g, [&w1, &w2, &w3], best)
+            let offsets: Vec<f64> = (0..n).map(|k| Self::offset(nominal.eps, k, n)).collect();
+            return continued(nominal, g, [&w1, &w2, &w3], &offsets, best)
                 .map(|best| best.finish(|k| Self::offset(nominal.eps, k, n), nominal.eps, (n * n * n) as u64));
         }
         for (i, a) in w1.iter().enumerate() {
@@ -87,18 +88,20 @@ impl Maximizer for Grid {
     }
 }
 
-/// The grid's samples of a robot other than the Agile Eye, each solved by Newton's method from
-/// the last ones: in the order of the loops, but reversing the inner two on alternate passes
-/// (boustrophedon), so that every sample follows one a grid step away.
+/// The grid's samples of a robot other than the Agile Eye (intermediate axes `w` at joint
+/// offsets `offsets`), each solved by continuation from the last: in the order of the loops,
+/// but reversing the inner two on alternate passes (boustrophedon), so that every sample
+/// follows one a grid step away, the first the nominal.
 fn continued(
     nominal: &Nominal,
     g: &GeneralLegs,
     w: [&[Vector3<f64>]; 3],
+    offsets: &[f64],
     mut best: Best,
 ) -> Result<Best, LeftAssemblyMode> {
     let n = w[0].len();
     let snake = |pass: usize, k: usize| if pass.is_multiple_of(2) { k } else { n - 1 - k };
-    let mut last = g.r0;
+    let (mut last, mut from) = (g.r0, [0.0; 3]);
     for i in 0..n {
         for jj in 0..n {
             let j = snake(i, jj);
@@ -116,9 +119,10 @@ fn continued(
                 };
                 let starts = predicted.map(|p| [orthonormalized(&p), last]);
                 let starts = starts.as_ref().map_or(std::slice::from_ref(&last), |s| &s[..]);
-                let (r, m) = nominal.solve_near(g, &sample, starts)?;
+                let to = [offsets[i], offsets[j], offsets[k]];
+                let (r, m) = nominal.solve_near(g, (from, &last), (to, &sample), starts)?;
                 best.update((m.tan2_half_alpha(), m.tan2_half_beta()), [i, j, k]);
-                (previous, last) = ([Some(last), previous[0]], r);
+                (previous, last, from) = ([Some(last), previous[0]], r, to);
             }
         }
     }

@@ -78,6 +78,12 @@ impl GeneralLegs {
 const NEWTON_STEPS: usize = 16;
 /// Of them, the first steps with the nominal's Jacobian (see [`GeneralLegs::chord`]).
 const CHORD_STEPS: usize = 4;
+/// The largest change of any entry of the platform's orientation between two solutions of a
+/// continuation one step apart: the branch moves by less over a step that it follows, while
+/// another assembly mode of the working mode lies farther away.
+const MAX_TURN: f64 = 0.05;
+/// Halvings of a segment the continuation may make before it gives up.
+const FOLLOW_HALVINGS: i32 = 16;
 /// Closure residuals below this end Newton's method (`crate::robot::dk::NEWTON_TOLERANCE`).
 const NEWTON_TOLERANCE: f64 = crate::robot::dk::NEWTON_TOLERANCE;
 
@@ -290,28 +296,69 @@ impl Nominal {
         Ok((platform_axes(&r), g.min_product(&self.signs, w, &r)))
     }
 
-    /// [`Nominal::solve`] for a robot other than the Agile Eye (`g`, this nominal's), by
-    /// Newton's method from each of `starts` in turn (orientations of samples whose axes are
-    /// close to `w`: continuation along the branch), then from the nominal's, until one
-    /// converges to a solution in the nominal's working mode; with the orientation found.
+    /// [`Nominal::solve`] for a robot other than the Agile Eye (`g`, this nominal's) at joint
+    /// offsets `to` (intermediate axes `w`), on the branch through `from`, the offsets of a
+    /// sample whose solution `last` is on it: Newton's method from each of `starts` in turn
+    /// (predictions of the solution near `last`), a solution kept where it lies within
+    /// [`MAX_TURN`] of `last`; else the branch followed from `from` ([`Nominal::follow`]).
     #[inline]
     pub(crate) fn solve_near(
         &self,
         g: &GeneralLegs,
-        w: &[Vector3<f64>; 3],
+        (from, last): ([f64; 3], &Rotation3<f64>),
+        (to, w): ([f64; 3], &[Vector3<f64>; 3]),
         starts: &[Rotation3<f64>],
     ) -> Result<(Rotation3<f64>, PoseMeasures), LeftAssemblyMode> {
-        let accepted = |r: Rotation3<f64>| {
-            let m = self.measures(&platform_axes(&r));
-            admissible(&m, g.min_product(&self.signs, w, &r)).then_some((r, m))
-        };
         for start in starts {
             let solved = g.closure.solve_continued(w, start, NEWTON_STEPS, NEWTON_TOLERANCE);
-            if let Some(found) = solved.and_then(accepted) {
+            if let Some(found) = solved.and_then(|r| self.accepted(g, w, last, r)) {
                 return Ok(found);
             }
         }
-        g.solve_from_nominal(w).and_then(accepted).ok_or(LeftAssemblyMode)
+        self.follow(g, from, last, to)
+    }
+
+    /// The solution `r` at intermediate axes `w` with its measures, where it is admissible (see
+    /// [`Nominal::solve`]) and within [`MAX_TURN`] of `last`, a solution on the branch nearby.
+    #[inline]
+    fn accepted(
+        &self,
+        g: &GeneralLegs,
+        w: &[Vector3<f64>; 3],
+        last: &Rotation3<f64>,
+        r: Rotation3<f64>,
+    ) -> Option<(Rotation3<f64>, PoseMeasures)> {
+        let m = self.measures(&platform_axes(&r));
+        let near = (r.matrix() - last.matrix()).amax() <= MAX_TURN;
+        (near && admissible(&m, g.min_product(&self.signs, w, &r))).then_some((r, m))
+    }
+
+    /// The branch at joint offsets `to`, followed from `from` where its solution is `last`:
+    /// along the segment, each step's solution by Newton's method from the last one, kept where
+    /// it lies within [`MAX_TURN`] of it and is admissible, the step halved where it does not
+    /// (down to [`FOLLOW_HALVINGS`] halvings of the segment) and doubled after a success.
+    /// [`LeftAssemblyMode`] where the branch cannot be followed so (a singularity on the way).
+    pub(crate) fn follow(
+        &self,
+        g: &GeneralLegs,
+        from: [f64; 3],
+        last: &Rotation3<f64>,
+        to: [f64; 3],
+    ) -> Result<(Rotation3<f64>, PoseMeasures), LeftAssemblyMode> {
+        let smallest = 0.5f64.powi(FOLLOW_HALVINGS);
+        let (mut t, mut h, mut r) = (0.0, 1.0f64, (*last, self.measures(&platform_axes(last))));
+        while t < 1.0 {
+            let next = (t + h).min(1.0);
+            let at: [f64; 3] = std::array::from_fn(|i| from[i] + next * (to[i] - from[i]));
+            let w = self.axes(&at);
+            let solved = g.closure.solve_continued(&w, &r.0, NEWTON_STEPS, NEWTON_TOLERANCE);
+            match solved.and_then(|s| self.accepted(g, &w, &r.0, s)) {
+                Some(found) => (t, h, r) = (next, h * 2.0, found),
+                None if h > smallest => h /= 2.0,
+                None => return Err(LeftAssemblyMode),
+            }
+        }
+        Ok(r)
     }
 
     /// The measures of the pose with platform axes `v` (see [`PoseMeasures`]).

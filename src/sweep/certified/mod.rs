@@ -160,10 +160,11 @@ impl Certified {
     }
 }
 
-/// A pixel of a robot other than the Agile Eye (`implicit/`): certified, singular in the box
-/// where a witness proves it, or unresolved with its values raised to the grid's (where not even
-/// the whole box can be enclosed, the grid's values, or the nominal's zero where a grid sample
-/// fails: the pixel's nominal is regular, and no sample proves a singularity in its box).
+/// A pixel of a robot other than the Agile Eye (`implicit/`): certified; singular in the box
+/// where a witness proves it (no finite maximum); unresolved otherwise. Its values are the
+/// largest the implicit stage attained, every one a sample proven on the branch followed from
+/// the nominal (the nominal's zero where the stage could not start), never a sample solved
+/// alone, which may land on another assembly mode of the working mode.
 fn general_pixel(px: &Sampler, g: &crate::sweep::nominal::GeneralLegs, tol: f64, budget: usize) -> PixelMax {
     if let Some(pixel) = taylor::settle(px) {
         return pixel;
@@ -172,15 +173,15 @@ fn general_pixel(px: &Sampler, g: &crate::sweep::nominal::GeneralLegs, tol: f64,
     if let Some(pixel) = settled.filter(PixelMax::is_certified) {
         return pixel;
     }
-    if let Some(witness) = implicit::crossing::witness(px, g) {
-        return singular_in_box(px, witness);
-    }
-    match settled {
-        Some(pixel) => raised_to_grid(px, pixel),
-        None => {
-            let nominal = (0.0, [0.0; 3], f64::INFINITY);
-            unresolved(px, nominal, nominal)
+    let attained = |e: &crate::sweep::Extremum| (e.value, e.offsets, e.upper.unwrap_or(f64::INFINITY));
+    let nominal = (0.0, [0.0; 3], f64::INFINITY);
+    let (alpha, beta) = settled.map_or((nominal, nominal), |p| (attained(&p.alpha), attained(&p.beta)));
+    match implicit::crossing::witness(px, g) {
+        Some(witness) => {
+            let unbounded = |(value, at, _): (f64, [f64; 3], f64)| (value, at, f64::INFINITY);
+            px.result(unbounded(alpha), unbounded(beta), Status::SingularInBox { witness })
         }
+        None => px.result(alpha, beta, Status::Unresolved),
     }
 }
 
@@ -205,9 +206,10 @@ fn unresolved(px: &Sampler, alpha: (f64, [f64; 3], f64), beta: (f64, [f64; 3], f
     raised_to_grid(px, px.result(alpha, beta, Status::Unresolved))
 }
 
-/// A pixel not certified, its values raised where the paper's grid (`GRID_FLOOR` samples per
-/// joint) solves every sample to the grid's maxima: so that no map is below the paper's
-/// method. (Where some sample fails, the grid has no value for the pixel.)
+/// A pixel of the Agile Eye not certified, its values raised where the paper's grid
+/// (`GRID_FLOOR` samples per joint) solves every sample to the grid's maxima: so that no map is
+/// below the paper's method. (Where some sample fails, the grid has no value for the pixel.)
+/// The closed form's sample in the working mode is the branch wherever it solves.
 fn raised_to_grid(px: &Sampler, mut pixel: PixelMax) -> PixelMax {
     if let Ok(grid) = (Grid { samples: GRID_FLOOR }).maximize(px.n) {
         for (own, grid) in [(&mut pixel.alpha, grid.alpha), (&mut pixel.beta, grid.beta)] {
