@@ -7,6 +7,18 @@ use rotacc::mechanism::Mechanism;
 use rotacc::robot::WorkingMode;
 use rotacc::sweep::{Certified, Corners, Grid, Maximizer, Pixel, Raster, SweepParams, sweep_slice};
 
+/// The sweep of `mechanism` on the slices `sigmas_deg`, P x P pixels over the 90 deg disc, joint
+/// errors within `eps_deg`, in working mode `+++`.
+fn params(mechanism: &Mechanism, sigmas_deg: &[i64], pixels: usize, eps_deg: f64) -> SweepParams {
+    SweepParams {
+        sigmas_deg: sigmas_deg.to_vec(),
+        raster: Raster { pixels, theta_max: 90f64.to_radians() },
+        eps: eps_deg.to_radians(),
+        mode: WorkingMode::HOME,
+        mechanism: mechanism.clone(),
+    }
+}
+
 #[test]
 fn a_pixel_is_singular_only_where_its_nominal_is() {
     // The sweep's rule (docs/method.md): singular where the nominal pose is, singular in the box
@@ -18,13 +30,7 @@ fn a_pixel_is_singular_only_where_its_nominal_is() {
         let (robot, text) = common::random_design(&mut rng, &format!("design-{k}"));
         let mechanism = Mechanism::new(robot);
         for eps_deg in [2.0f64, 5.0] {
-            let params = SweepParams {
-                sigmas_deg: vec![0, 60],
-                raster: Raster { pixels: 21, theta_max: 90f64.to_radians() },
-                eps: eps_deg.to_radians(),
-                mode: WorkingMode::HOME,
-                mechanism: mechanism.clone(),
-            };
+            let params = params(&mechanism, &[0, 60], 21, eps_deg);
             for &sigma in &params.sigmas_deg {
                 let slice = sweep_slice(&params, sigma, &Certified::default(), &|_| {});
                 for (index, pixel) in slice.pixels.iter().enumerate() {
@@ -98,13 +104,7 @@ fn every_value_lies_on_the_branch_followed_from_the_nominal() {
         let mechanism = Mechanism::new(robot);
         let axis = rotacc::rotation_error::SymmetryAxis::new(mechanism.axis_platform()).unwrap();
         for eps_deg in [1.0f64, 5.0] {
-            let params = SweepParams {
-                sigmas_deg: vec![0, 90],
-                raster: Raster { pixels: 15, theta_max: 90f64.to_radians() },
-                eps: eps_deg.to_radians(),
-                mode: WorkingMode::HOME,
-                mechanism: mechanism.clone(),
-            };
+            let params = params(&mechanism, &[0, 90], 15, eps_deg);
             let methods: [&dyn Maximizer; 3] = [&Certified::default(), &Grid { samples: 7 }, &Corners];
             for (&sigma, method) in params.sigmas_deg.iter().flat_map(|s| methods.iter().map(move |m| (s, m))) {
                 let slice = sweep_slice(&params, sigma, *method, &|_| {});
@@ -137,4 +137,93 @@ fn every_value_lies_on_the_branch_followed_from_the_nominal() {
     }
     assert!(checked > 6000, "{checked} values checked, {unfollowed} not followed");
     eprintln!("{checked} values checked, {unfollowed} whose segment could not be followed");
+}
+
+/// The bars of the certified method's coverage on designs no test tunes to: at most 0.1 % of
+/// any default slice's valid pixels unresolved at eps = 0.01 and 0.1 deg, at most 1 % at 1 deg,
+/// over 50 random designs of the symmetric form (P = 61). Slow: run it with
+/// `cargo test --release --test designs -- --ignored --nocapture`; it prints each design's worst
+/// slice and the table that docs/benchmarks.md gives.
+#[test]
+#[ignore]
+fn coverage_of_fifty_random_designs() {
+    let mut rng = common::rng(50);
+    let mut failures = Vec::new();
+    let mut worst: [(f64, String); 3] = Default::default();
+    for k in 0..50 {
+        let (robot, text) = common::random_design(&mut rng, &format!("design-{k}"));
+        let mechanism = Mechanism::new(robot);
+        for (e, (eps_deg, bar)) in [(0.01f64, 1e-3), (0.1, 1e-3), (1.0, 1e-2)].into_iter().enumerate() {
+            let params = params(&mechanism, &[0, 30, 60, 90, 120], 61, eps_deg);
+            let start = std::time::Instant::now();
+            let (mut share, mut singular_in_box) = (0.0f64, 0);
+            for &sigma in &params.sigmas_deg {
+                let pixels = sweep_slice(&params, sigma, &Certified::default(), &|_| {}).stats().pixels;
+                let status = pixels.status.unwrap_or_default();
+                share = share.max(status.unresolved as f64 / pixels.valid.max(1) as f64);
+                singular_in_box += status.singular_in_box;
+            }
+            let seconds = start.elapsed().as_secs_f64();
+            let line = format!(
+                "design-{k} eps {eps_deg}: worst slice {:.3} % unresolved, {singular_in_box} singular in the box, {seconds:.2} s",
+                100.0 * share
+            );
+            eprintln!("{line}");
+            if share > worst[e].0 {
+                worst[e] = (share, format!("{line}\n{text}"));
+            }
+            if share > bar {
+                failures.push(line);
+            }
+        }
+    }
+    for (share, line) in &worst {
+        eprintln!("worst: {:.3} %: {line}", 100.0 * share);
+    }
+    assert!(failures.is_empty(), "{} of 150 sweeps above the bar:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// The Agile Eye turned by one rotation of its base: the same robot, through the general path.
+const AGILE_EYE_TURNED: &str = include_str!("common/agile-eye-turned.toml");
+
+/// The bar of the general path on the Agile Eye's own geometry: at every pixel of the default
+/// slices (P = 61) at eps 0.01, 0.1 and 1 deg, the turned Agile Eye gets the closed form's
+/// status and its maxima to 1e-9 relative. Slow: run it with
+/// `cargo test --release --test designs -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn the_turned_agile_eye_gets_the_closed_forms_statuses_and_maxima() {
+    let turned = Mechanism::new(rotacc::robot::file::parse(AGILE_EYE_TURNED, "agile-eye-turned").unwrap());
+    assert!(!turned.closed_form());
+    let eye = Mechanism::agile_eye().clone();
+    let mut differ = Vec::new();
+    for eps_deg in [0.01f64, 0.1, 1.0] {
+        let params = |mechanism: &Mechanism| params(&mechanism, &[0, 30, 60, 90, 120], 61, eps_deg);
+        let (p, q) = (params(&eye), params(&turned));
+        for &sigma in &p.sigmas_deg {
+            let (a, b) = (
+                sweep_slice(&p, sigma, &Certified::default(), &|_| {}),
+                sweep_slice(&q, sigma, &Certified::default(), &|_| {}),
+            );
+            let (mut statuses, mut values) = (0, 0);
+            for (x, y) in a.pixels.iter().zip(&b.pixels) {
+                match (x, y) {
+                    (Pixel::Valid(x), Pixel::Valid(y)) => {
+                        statuses += (std::mem::discriminant(&x.status) != std::mem::discriminant(&y.status)
+                            || x.status.map(|s| s.name()) != y.status.map(|s| s.name()))
+                            as usize;
+                        let close = |u: f64, v: f64| (u - v).abs() <= 1e-9 * u.abs().max(v.abs());
+                        values += !(close(x.alpha.value, y.alpha.value) && close(x.beta.value, y.beta.value)) as usize;
+                    }
+                    (x, y) => statuses += (std::mem::discriminant(x) != std::mem::discriminant(y)) as usize,
+                }
+            }
+            let line = format!("eps {eps_deg} deg, sigma {sigma}: {statuses} statuses and {values} maxima differ");
+            eprintln!("{line}");
+            if statuses + values > 0 {
+                differ.push(line);
+            }
+        }
+    }
+    assert!(differ.is_empty(), "{}", differ.join("\n"));
 }
