@@ -198,8 +198,8 @@ fn the_turned_agile_eye_gets_the_closed_forms_statuses_and_maxima() {
     let eye = Mechanism::agile_eye().clone();
     let mut differ = Vec::new();
     for eps_deg in [0.01f64, 0.1, 1.0] {
-        let params = |mechanism: &Mechanism| params(&mechanism, &[0, 30, 60, 90, 120], 61, eps_deg);
-        let (p, q) = (params(&eye), params(&turned));
+        let slices = [0, 30, 60, 90, 120];
+        let (p, q) = (params(&eye, &slices, 61, eps_deg), params(&turned, &slices, 61, eps_deg));
         for &sigma in &p.sigmas_deg {
             let (a, b) = (
                 sweep_slice(&p, sigma, &Certified::default(), &|_| {}),
