@@ -368,7 +368,9 @@ mod sweeps {
                 let Ok(closed) = Nominal::new(&r0, eps, WorkingMode::HOME.signs(), &axis) else { continue };
                 let general = Nominal::of_robot(eye, &r0, eps, WorkingMode::HOME.signs()).unwrap();
                 let (Ok(a), Ok(b)) = (m.maximize(&closed), m.maximize(&general)) else { continue };
-                let settled = |e: &rotacc::sweep::Extremum| e.upper == Some(e.value);
+                // Proven at a vertex: the bound is the value but for its rounding allowance (of
+                // order 1e-10 relative here; the tolerance is 1e-4).
+                let settled = |e: &rotacc::sweep::Extremum| e.upper.unwrap() - e.value <= 1e-9 * e.value;
                 exact += usize::from(settled(&b.alpha) && settled(&b.beta));
                 for (x, y) in [(a.alpha, b.alpha), (a.beta, b.beta)] {
                     if !(a.is_certified() && b.is_certified()) {

@@ -26,6 +26,9 @@ pub struct Nominal {
     /// `u_i x w0_i`: turning joint `i` by `d` gives `w_i = cos d w0_i + sin d (u_i x w0_i)`.
     pub(crate) w0: [Vector3<f64>; 3],
     pub(crate) uw0: [Vector3<f64>; 3],
+    /// The smallest leg product `eps_i w0_i . (u_i x v0_i)` at the nominal (`|u_i x v0_i|` for
+    /// the Agile Eye): the IK's sensitivity to the rounding of the nominal is its inverse.
+    pub(crate) leg_product: f64,
     /// For a robot other than the Agile Eye, what its own DK needs (and then `w0` is the
     /// nominal intermediate axis's part normal to `u_i`, `v0` the columns of `R0` ordered as
     /// the Agile Eye's platform axes, `(R0 e2, R0 e3, R0 e1)`, so that the measures are
@@ -188,7 +191,8 @@ impl Nominal {
         let g = v0.map(|v| d0.cross(&v));
         let w0 = intermediate_axes_closing(&v0, &signs).map_err(|_| NoNominal::Singular)?;
         let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
-        Ok(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0, general: None })
+        let leg_product = (0..3).map(|i| base_axis(i).cross(&v0[i]).norm()).fold(f64::INFINITY, f64::min);
+        Ok(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0, leg_product, general: None })
     }
 
     /// The nominal pose `r0` of `robot` in working mode `signs` (its IK's joints), through
@@ -241,6 +245,7 @@ impl Nominal {
             a: [axis.y, axis.z, axis.x],
             w0: std::array::from_fn(|i| w[i] - along[i]),
             uw0: std::array::from_fn(|i| legs[i].u.cross(&w[i])),
+            leg_product: general.min_product(&signs, &w, r0),
             general: Some(general),
         })
     }

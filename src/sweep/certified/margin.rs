@@ -31,6 +31,38 @@ pub fn contradictions() -> u64 {
     CONTRADICTIONS.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// Units of the last place, `2^-53`, the evaluation of a pixel's value may round by per unit
+/// of its sensitivity (see [`rounding`]): a few dozen operations from the T&T angles to the
+/// measure, each rounding by at most one unit, with room to spare.
+const ROUNDING_ULPS: f64 = 64.0;
+
+/// A bound on the rounding of a measure's value `value` (radians) at joint offsets of the box
+/// `[-eps, eps]^3`, evaluated in `f64`, against the same kinematics evaluated exactly: the
+/// nominal's orientation, the axes of symmetry and the measure round by a few units of
+/// `u = 2^-53` absolute; the nominal's intermediate axes by that over `leg_product`, the smallest
+/// leg product at the nominal (the IK's sensitivity); the perturbed axes by a few units. The DK
+/// carries the axes' errors to the measure as it carries joint errors, to first order by the
+/// measure's gradient, whose norm is at most `value / eps` at the box's maximum (the box holds
+/// the ball of radius `eps`, where a linear function reaches its gradient's norm times `eps`).
+/// So `ROUNDING_ULPS u (1 + (1 + 1 / leg_product) value / eps)`. An argument, as [`MARGIN`]'s,
+/// not interval arithmetic; the tests check it against double-double evaluations.
+pub(crate) fn rounding(value: f64, eps: f64, leg_product: f64) -> f64 {
+    let u = f64::EPSILON / 2.0;
+    ROUNDING_ULPS * u * (1.0 + (1.0 + 1.0 / leg_product) * value.abs() / eps)
+}
+
+/// Raises every finite upper bound of `pixel` by the rounding of the value it bounds
+/// ([`rounding`]), so that it bounds the exact kinematics' maximum, not only its
+/// floating-point value.
+#[inline]
+pub(crate) fn add_rounding(pixel: &mut crate::sweep::PixelMax, eps: f64, leg_product: f64) {
+    for e in [&mut pixel.alpha, &mut pixel.beta] {
+        if let Some(upper) = e.upper.filter(|u| u.is_finite()) {
+            e.upper = Some(upper + rounding(upper.max(e.value), eps, leg_product));
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

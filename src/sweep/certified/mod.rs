@@ -85,16 +85,12 @@ impl Maximizer for Certified {
 
     fn maximize(&self, n: &Nominal) -> Result<PixelMax, LeftAssemblyMode> {
         let px = Sampler::new(n);
-        if let Some(g) = &n.general {
-            return Ok(general_pixel(&px, g, self.tol, self.budget));
-        }
-        if let Some(pixel) = taylor::settle(&px) {
-            return Ok(pixel);
-        }
-        match settle_whole_box(&px) {
-            WholeBox::Settled(pixel) => Ok(pixel),
-            WholeBox::Open(root) => Ok(self.search_pixel(&px, root.as_ref())),
-        }
+        let mut pixel = match &n.general {
+            Some(g) => general_pixel(&px, g, self.tol, self.budget),
+            None => self.closed_form_pixel(&px),
+        };
+        margin::add_rounding(&mut pixel, n.eps, n.leg_product);
+        Ok(pixel)
     }
 }
 
@@ -107,6 +103,17 @@ pub fn settled_on_whole_box(n: &Nominal) -> bool {
 }
 
 impl Certified {
+    /// A pixel of the Agile Eye: stage 1, else stage 2, else stages 3 and 4.
+    fn closed_form_pixel(&self, px: &Sampler) -> PixelMax {
+        if let Some(pixel) = taylor::settle(px) {
+            return pixel;
+        }
+        match settle_whole_box(px) {
+            WholeBox::Settled(pixel) => pixel,
+            WholeBox::Open(root) => self.search_pixel(px, root.as_ref()),
+        }
+    }
+
     /// The branch and bound of each measure, from the whole box's enclosure `root`. The box's
     /// corners are solved first: one that proves a singularity in the box settles the status,
     /// as does a sample of the searches that does. Where the joint-space searches do not
