@@ -98,7 +98,7 @@ fn every_value_lies_on_the_branch_followed_from_the_nominal() {
     // whatever its status, are the pair of the branch followed from the nominal to their
     // offsets by an independent continuation (where that can be followed).
     let mut rng = common::rng(2027);
-    let (mut checked, mut unfollowed) = (0, 0);
+    let (mut checked, mut unfollowed, mut witnesses) = (0, 0, 0);
     for k in 0..6 {
         let (robot, text) = common::random_design(&mut rng, &format!("design-{k}"));
         let mechanism = Mechanism::new(robot);
@@ -112,6 +112,15 @@ fn every_value_lies_on_the_branch_followed_from_the_nominal() {
                     let Pixel::Valid(m) = pixel else { continue };
                     let r0 = mechanism.orientation_from_tt(slice.tt_at(index).unwrap());
                     let q0 = mechanism.inverse_kinematics(&r0, params.mode).unwrap();
+                    if let Some(rotacc::sweep::Status::SingularInBox { witness }) = m.status {
+                        // The witness re-solved: the branch cannot be followed to it.
+                        let followed = follow(&mechanism, params.mode, &q0, &r0, &witness, 2000);
+                        assert!(
+                            followed.is_none(),
+                            "{text}eps {eps_deg} deg, pixel {index}: witness {witness:?} followed"
+                        );
+                        witnesses += 1;
+                    }
                     for (what, e) in [("alpha", &m.alpha), ("beta", &m.beta)] {
                         let Some(r) = follow(&mechanism, params.mode, &q0, &r0, &e.offsets, 400) else {
                             unfollowed += 1;
@@ -135,8 +144,13 @@ fn every_value_lies_on_the_branch_followed_from_the_nominal() {
             }
         }
     }
-    assert!(checked > 6000, "{checked} values checked, {unfollowed} not followed");
-    eprintln!("{checked} values checked, {unfollowed} whose segment could not be followed");
+    assert!(
+        checked > 6000 && witnesses > 0,
+        "{checked} values checked, {unfollowed} not followed, {witnesses} witnesses"
+    );
+    eprintln!(
+        "{checked} values checked, {unfollowed} whose segment could not be followed, {witnesses} witnesses re-solved"
+    );
 }
 
 /// The bars of the certified method's coverage on designs no test tunes to: at most 0.1 % of
