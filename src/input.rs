@@ -24,6 +24,20 @@ pub fn load_robot(spec: &str) -> Result<Robot, InputError> {
         let names: Vec<&str> = crate::robot::presets::PRESETS.iter().map(|(n, _)| *n).collect();
         return Err(InputError(format!("no preset and no file called {spec:?} (presets: {})", names.join(", "))));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| InputError(format!("{spec}: cannot read: {e}")))?;
+    let cannot = |e: std::io::Error| InputError(format!("{spec}: cannot read: {e}"));
+    // Checked before it is opened: a pipe or a device would block the open or never end.
+    let metadata = std::fs::metadata(path).map_err(cannot)?;
+    if !metadata.is_file() {
+        return Err(InputError(format!("{spec}: not a regular file (a robot file is a TOML file)")));
+    }
+    let mut text = String::new();
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    std::io::Read::read_to_string(&mut std::io::Read::take(file, MAX_ROBOT_FILE + 1), &mut text).map_err(cannot)?;
+    if text.len() as u64 > MAX_ROBOT_FILE {
+        return Err(InputError(format!("{spec}: larger than {MAX_ROBOT_FILE} bytes, too large for a robot file")));
+    }
     crate::robot::file::parse(&text, spec).map_err(|e| InputError(e.to_string()))
 }
+
+/// The largest robot file read, bytes: a robot file is a few hundred.
+pub const MAX_ROBOT_FILE: u64 = 1 << 20;

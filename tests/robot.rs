@@ -287,6 +287,9 @@ fn bad_robot_files_get_one_line_naming_the_place_and_exit_2() {
         ("unknown key", GOOD.replacen("sigma0_deg", "sigma_zero_deg", 1), "unknown field"),
         ("wrong units", GOOD.replacen("sigma0_deg = 60", "sigma0 = 1.047", 1), "unknown field `sigma0`"),
         ("a vector of two", GOOD.replacen("w0 = [0, 0, 1]", "w0 = [0, 1]", 1), "legs[1].w0: invalid length 2"),
+        ("a vector of four", GOOD.replacen("w0 = [0, 0, 1]", "w0 = [0, 0, 1, 5]", 1), "legs[1].w0: invalid length 4"),
+        ("four azimuths", "[symmetric]\nalpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 50\nplatform_cone_deg = 50\nazimuths_deg = [0, 120, 240, 360]\n".to_owned(), "azimuths_deg: invalid length 4"),
+        ("a string for a fourth azimuth", "[symmetric]\nalpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 50\nplatform_cone_deg = 50\nazimuths_deg = [0, 120, 240, \"x\"]\n".to_owned(), "azimuths_deg"),
         ("not a number", GOOD.replacen("u = [1, 0, 0]", "u = [1, \"x\", 0]", 1), "legs[1].u: invalid type"),
         ("not finite", GOOD.replacen("u = [1, 0, 0]", "u = [1, nan, 0]", 1), "non-finite"),
         ("legs alike", GOOD.replacen("u = [0, 1, 0]\nw0 = [1, 0, 0]\nv_platform = [0, 0, 1]", "u = [1, 0, 0]\nw0 = [0, 0, 1]\nv_platform = [0, 1, 0]", 1), "the same leg"),
@@ -318,6 +321,54 @@ fn bad_robot_files_get_one_line_naming_the_place_and_exit_2() {
     let out = rotacc().args(["robot", "show", "no-such-robot"]).assert().code(2).get_output().clone();
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("no preset and no file") && err.contains("agile-eye"), "{err}");
+}
+
+#[test]
+fn a_vector_has_its_direction_at_any_scale() {
+    // Components of 1e155 overflow the squared norm, of 1e-160 underflow it: the same robot.
+    let robot = |text: &str| file::parse(text, "test.toml").map(|r| r.legs);
+    let reference = robot(GOOD).unwrap();
+    for scale in ["1e155", "1e-160", "1e-13"] {
+        let text = GOOD
+            .replace("[1, 0, 0]", &format!("[{scale}, 0, 0]"))
+            .replace("[1, 1, 1]", &format!("[{scale}, {scale}, {scale}]"));
+        assert_eq!(robot(&text).unwrap_or_else(|e| panic!("{scale}: {e}")), reference, "{scale}");
+    }
+}
+
+#[test]
+fn a_robot_file_is_a_small_regular_file() {
+    // Devices and pipes are refused before they are opened (reading /dev/zero never ends, and
+    // opening a pipe blocks until a writer comes), and so is a file over a megabyte, each in one
+    // line with exit status 2, within the timeout.
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let large = dir.path().join("large.toml");
+    std::fs::write(&large, format!("name = \"large\"\n{}", "# padding\n".repeat(120_000))).unwrap();
+    let cases = [
+        ("/dev/zero".to_owned(), "not a regular file"),
+        ("/dev/urandom".to_owned(), "not a regular file"),
+        (fifo.display().to_string(), "not a regular file"),
+        (large.display().to_string(), "too large for a robot file"),
+    ];
+    for (path, needle) in &cases {
+        for args in
+            [vec!["robot", "show"], vec!["pose", "--tt", "0,0,0", "--robot"], vec!["--no-file", "--stdout", "--robot"]]
+        {
+            let out = rotacc()
+                .args(&args)
+                .arg(path)
+                .timeout(std::time::Duration::from_secs(20))
+                .assert()
+                .code(2)
+                .get_output()
+                .clone();
+            let err = String::from_utf8(out.stderr).unwrap();
+            assert_eq!(err.trim_end().lines().count(), 1, "{args:?} {path}: {err}");
+            assert!(err.contains(needle), "{args:?} {path}: {err}");
+        }
+    }
 }
 
 mod sweeps {

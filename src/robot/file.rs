@@ -29,7 +29,21 @@ pub struct RobotFileError {
     pub what: String,
 }
 
-type Vec3 = Spanned<[f64; 3]>;
+type Vec3 = Spanned<Triple>;
+
+/// Three numbers, given as an array of exactly three (serde reads a fixed-size array from a
+/// longer one and ignores the rest).
+#[derive(Clone, Copy, Debug)]
+struct Triple([f64; 3]);
+
+impl<'de> Deserialize<'de> for Triple {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        <[f64; 3]>::try_from(v.as_slice())
+            .map(Triple)
+            .map_err(|_| serde::de::Error::invalid_length(v.len(), &"three numbers, one per axis or per leg"))
+    }
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,7 +77,7 @@ struct SymmetricToml {
     base_cone_deg: Spanned<f64>,
     /// Angle between each `v_i'` and the platform's `z`.
     platform_cone_deg: Spanned<f64>,
-    azimuths_deg: Option<Spanned<[f64; 3]>>,
+    azimuths_deg: Option<Spanned<Triple>>,
     /// Azimuth of `v_i'` minus that of `u_i`, at home.
     platform_offset_deg: Option<Spanned<f64>>,
     home_mode: Option<Spanned<String>>,
@@ -174,13 +188,20 @@ fn link_angle(x: &Spanned<f64>, key: &str) -> Result<f64, String> {
     if v > 0.0 && v < 180.0 { Ok(v) } else { Err(format!("{key}: {v} deg is outside (0, 180) deg")) }
 }
 
-/// The unit vector along a vector of the file; an error for a zero or non-finite one.
+/// The unit vector along a vector of the file; an error for a zero or non-finite one. A vector
+/// whose squared norm leaves the normal range (components of 1e155, or of 1e-160) is scaled by
+/// its largest component first: every nonzero finite vector has a direction.
 fn direction(v: &Vec3, key: &str) -> Result<Vector3<f64>, String> {
-    let x = Vector3::from(*v.get_ref());
+    let x = Vector3::from(v.get_ref().0);
     if !x.iter().all(|c| c.is_finite()) {
-        return Err(format!("{key}: {x:?} has a non-finite component", x = v.get_ref()));
+        return Err(format!("{key}: {x:?} has a non-finite component", x = v.get_ref().0));
     }
-    x.try_normalize(1e-12).ok_or_else(|| format!("{key}: zero vector, it has no direction"))
+    let largest = x.amax();
+    if !(largest > 0.0) {
+        return Err(format!("{key}: zero vector, it has no direction"));
+    }
+    let x = if x.norm_squared().is_normal() { x } else { x / largest };
+    Ok(x.normalize())
 }
 
 type Located<T> = Result<T, (Range<usize>, String)>;
@@ -253,7 +274,7 @@ fn symmetric_legs(s: &SymmetricToml) -> Located<[Leg; 3]> {
     };
     let platform = angle(&s.platform_cone_deg, "symmetric.platform_cone_deg")?;
     let azimuths = match &s.azimuths_deg {
-        Some(a) if a.get_ref().iter().all(|x| x.is_finite()) => a.get_ref().map(f64::to_radians),
+        Some(a) if a.get_ref().0.iter().all(|x| x.is_finite()) => a.get_ref().0.map(f64::to_radians),
         Some(a) => return Err((a.span(), "symmetric.azimuths_deg: a non-finite azimuth".into())),
         None => [0.0f64, 120.0, 240.0].map(f64::to_radians),
     };

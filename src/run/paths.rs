@@ -51,12 +51,23 @@ impl Target {
         }
     }
 
+    /// Where a file written by replacement goes: its directory, by device and inode, and its
+    /// name. Two new files are one where both are equal, whatever the paths that reach them (a
+    /// directory reached through a bind mount has two).
+    fn place(&self) -> Option<((u64, u64), std::ffi::OsString)> {
+        let Target::Replace { path, .. } = self else { return None };
+        let dir = std::fs::metadata(path.parent()?).ok()?;
+        Some(((dir.dev(), dir.ino()), path.file_name()?.to_owned()))
+    }
+
     pub fn same_file(&self, other: &Target) -> bool {
         let path = |t: &Target| match t {
             Target::Replace { path, .. } => Some(path.clone()),
             Target::InPlace { .. } => None,
         };
-        (path(self).is_some() && path(self) == path(other)) || (self.node().is_some() && self.node() == other.node())
+        (path(self).is_some() && path(self) == path(other))
+            || (self.node().is_some() && self.node() == other.node())
+            || (self.place().is_some() && self.place() == other.place())
     }
 }
 
@@ -219,6 +230,20 @@ mod tests {
         );
         std::os::unix::fs::symlink(dir.path().join("gone"), dir.path().join("link")).unwrap();
         assert!(error(&format!("{d}/link")).contains("symbolic link"));
+    }
+
+    #[test]
+    fn two_new_files_of_one_name_in_one_directory_are_the_same_file_by_any_path() {
+        // A directory reached by two paths (a bind mount's two, here a path through `..`): the
+        // same directory by device and inode, the same name, so the same file, though neither
+        // exists yet.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("a")).unwrap();
+        let new = |path: PathBuf| Target::Replace { path, existing: None };
+        let (one, other) = (new(dir.path().join("a/new.rrd")), new(dir.path().join("a/../a/new.rrd")));
+        assert!(one.same_file(&other) && other.same_file(&one));
+        assert!(!one.same_file(&new(dir.path().join("a/other.rrd"))));
+        assert!(!one.same_file(&new(dir.path().join("new.rrd"))));
     }
 
     #[test]
