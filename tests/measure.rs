@@ -241,3 +241,59 @@ fn samples_beyond_the_certified_envelope_are_flagged() {
         .clone();
     assert!(String::from_utf8(out.stderr).unwrap().contains("its own axis"));
 }
+
+#[test]
+fn angles_many_turns_away_are_reduced_exactly() {
+    // The same samples with whole turns added to every angle in degrees (2^40 of them, 4e14 deg,
+    // exact in f64): the same per-sample pair to 1e-9 deg. Converted before it is reduced, such an
+    // angle errs by 0.02 deg.
+    let dir = tempfile::tempdir().unwrap();
+    let header = "pose,nominal_phi_deg,nominal_theta_deg,nominal_sigma_deg,measured_a,measured_b,measured_c";
+    let rows = [[10.0, 30.0, 60.0, 20.0, -15.0, 40.0], [100.0, 50.0, 90.0, -70.0, 25.0, 130.0]];
+    let turns = 360.0 * 2f64.powi(40);
+    let pair = |shift: f64, name: &str| -> Vec<(f64, f64)> {
+        let mut text = format!("{header}\n");
+        for (k, r) in rows.iter().enumerate() {
+            let cells: Vec<String> = r.iter().map(|x| format!("{}", x + shift)).collect();
+            text += &format!("P{k},{}\n", cells.join(","));
+        }
+        let (input, out) = (dir.path().join(format!("{name}.csv")), dir.path().join(format!("{name}-rows.csv")));
+        std::fs::write(&input, text).unwrap();
+        rotacc()
+            .args(["measure", "--robot", "agile-eye", "--euler", "intrinsic-zyx", "-q", "--per-sample"])
+            .arg(&out)
+            .arg(&input)
+            .assert()
+            .success();
+        let written = std::fs::read_to_string(&out).unwrap();
+        let names: Vec<&str> = written.lines().next().unwrap().split(',').collect();
+        let (a, b) = (
+            names.iter().position(|n| *n == "alpha_deg").unwrap(),
+            names.iter().position(|n| *n == "beta_deg").unwrap(),
+        );
+        written
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let cells: Vec<&str> = l.split(',').collect();
+                (cells[a].parse().unwrap(), cells[b].parse().unwrap())
+            })
+            .collect()
+    };
+    let (plain, turned) = (pair(0.0, "plain"), pair(turns, "turned"));
+    for ((a, b), (c, d)) in plain.iter().zip(&turned) {
+        assert!((a - c).abs() < 1e-9 && (b - d).abs() < 1e-9, "{a} {b} against {c} {d}");
+    }
+    // In radians, an angle beyond 1e4 rad is refused in one line, exit 2.
+    let input = dir.path().join("radians.csv");
+    std::fs::write(&input, format!("{header}\nP0,10,30,60,1e5,0,0\n")).unwrap();
+    let out = rotacc()
+        .args(["measure", "--robot", "agile-eye", "--euler", "intrinsic-zyx", "--radians", "-q"])
+        .arg(&input)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("beyond 1e4 rad") && err.trim_end().lines().count() == 1, "{err}");
+}

@@ -493,3 +493,24 @@ fn a_viewer_that_never_answers_or_is_not_there_does_not_stop_the_file() {
     assert_eq!(f.status.code(), Some(2));
     assert!(one_line(&f).contains("not a viewer URL"), "{}", f.stderr);
 }
+
+#[test]
+fn outputs_with_names_of_up_to_255_bytes_are_written_and_replaced() {
+    // The temporaries beside them repeat at most 200 bytes of the name. A name of 255 bytes (the
+    // file system's limit) of two-byte characters, new and then replaced over an earlier file.
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join(format!("{}.rrd", "a".repeat(251)));
+    let json = dir.path().join(format!("{}x.json", "é".repeat(124)));
+    assert_eq!((rrd.file_name().unwrap().len(), json.file_name().unwrap().len()), (255, 254));
+    for _ in 0..2 {
+        let f = run(
+            &["-q", "--pixels", "5", "--sigma", "0", "-o", s(&rrd), "--summary", s(&json)],
+            Duration::from_secs(60),
+        );
+        assert!(f.status.success(), "{}", f.stderr);
+        assert!(std::fs::metadata(&rrd).unwrap().len() > 0);
+        let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        assert_eq!(summary["parameters"]["pixels"], 5);
+        no_temporary(dir.path());
+    }
+}

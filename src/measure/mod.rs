@@ -150,7 +150,7 @@ impl<'o, R: BufRead> Samples<'o, R> {
             }
             NominalColumns::TiltTorsion(_) => {
                 let robot = self.options.robot.as_ref().expect("checked at open");
-                let [phi, theta, sigma] = [0, 1, 2].map(|k| row.nominal[k].to_radians());
+                let [phi, theta, sigma] = [0, 1, 2].map(|k| radians_of_degrees(row.nominal[k]));
                 (robot.robot().orientation_from_tt(TiltTorsion::new(phi, theta, sigma)), false)
             }
             NominalColumns::Joints(_) => (self.nominal_of_joints(row, nominal_at)?, false),
@@ -159,9 +159,16 @@ impl<'o, R: BufRead> Samples<'o, R> {
             MeasuredColumns::Quaternion(_) => quaternion(&row.measured),
             MeasuredColumns::Matrix(_) => matrix(&row.measured),
             MeasuredColumns::Euler(_) => {
-                let unit = |x: f64| if self.options.radians { x } else { x.to_radians() };
                 let sequence = self.options.euler.expect("checked at open");
-                Ok((sequence.rotation([0, 1, 2].map(|k| unit(row.measured[k]))), false))
+                let angles = row.measured;
+                if self.options.radians && angles[..3].iter().any(|a| !(a.abs() <= MAX_RADIANS)) {
+                    Err(format!(
+                        "an angle beyond {MAX_RADIANS:e} rad: give it reduced (its remainder of 2 pi is inexact)"
+                    ))
+                } else {
+                    let unit = |x: f64| if self.options.radians { x } else { radians_of_degrees(x) };
+                    Ok((sequence.rotation([0, 1, 2].map(|k| unit(angles[k]))), false))
+                }
             }
         }
         .map_err(|what| self.rows.row_error(row, measured_at, what))?;
@@ -176,7 +183,7 @@ impl<'o, R: BufRead> Samples<'o, R> {
             return Ok(*r);
         }
         let robot = self.options.robot.as_ref().expect("checked at open");
-        let q = [0, 1, 2].map(|k| row.nominal[k].to_radians());
+        let q = [0, 1, 2].map(|k| radians_of_degrees(row.nominal[k]));
         let mode = self.options.mode;
         let solutions: Vec<(Rotation3<f64>, Option<WorkingMode>)> = robot
             .assembly_modes(&q)
@@ -203,6 +210,16 @@ impl<'o, R: BufRead> Samples<'o, R> {
             )),
         }
     }
+}
+
+/// The largest angle in radians accepted (`--radians`): beyond, reducing it by `2 pi` in
+/// floating point errs by more than `1e-12` rad.
+pub const MAX_RADIANS: f64 = 1e4;
+
+/// Degrees to radians, reduced first, exactly, where beyond a turn ([`crate::pose::reduce_degrees`]):
+/// `1e15 deg` converted as it is errs by 0.066 deg.
+fn radians_of_degrees(x: f64) -> f64 {
+    if x.abs() > 360.0 { crate::pose::reduce_degrees(x).to_radians() } else { x.to_radians() }
 }
 
 /// The rotation of a quaternion `[w, x, y, z]`, normalised where its norm is within

@@ -95,7 +95,7 @@ impl Drop for Staged {
 /// of the one it replaces otherwise.
 fn temporary_beside(target: &Path, existing: Option<&Metadata>) -> std::io::Result<(File, Temporary)> {
     let dir = target.parent().expect("a resolved path has a directory");
-    let prefix = format!(".{}.", target.file_name().expect("a resolved path has a file name").to_string_lossy());
+    let prefix = temporary_prefix(target.file_name().expect("a resolved path has a file name"));
     let mut builder = tempfile::Builder::new();
     builder.prefix(&prefix).suffix(".partial").permissions(Permissions::from_mode(0o666));
     let named = interrupt::create_temporary(|| builder.tempfile_in(dir))?;
@@ -155,7 +155,7 @@ fn rename_all(staged: &mut [Staged]) -> Result<()> {
 /// A hard link to `target` under a new name beside it, removed when dropped.
 fn backup(target: &Path) -> Option<NamedTempFile<()>> {
     let dir = target.parent()?;
-    let prefix = format!(".{}.", target.file_name()?.to_string_lossy());
+    let prefix = temporary_prefix(target.file_name()?);
     tempfile::Builder::new().prefix(&prefix).suffix(".old").make_in(dir, |p| std::fs::hard_link(target, p)).ok()
 }
 
@@ -168,6 +168,21 @@ fn undo(done: Vec<(PathBuf, Option<NamedTempFile<()>>)>) {
         };
     }
 }
+
+/// The prefix of a temporary beside the file `name`: `.NAME.`, the name cut to at most
+/// [`TEMPORARY_NAME_BYTES`] bytes (on a character's boundary), so that with the random part and
+/// the suffix (16 bytes at most) the temporary's name stays within a file system's 255 bytes.
+fn temporary_prefix(name: &std::ffi::OsStr) -> String {
+    let name = name.to_string_lossy();
+    let mut end = name.len().min(TEMPORARY_NAME_BYTES);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!(".{}.", &name[..end])
+}
+
+/// The most of a target's name a temporary's name repeats, bytes.
+const TEMPORARY_NAME_BYTES: usize = 200;
 
 #[cfg(test)]
 mod tests {
