@@ -297,3 +297,23 @@ fn angles_many_turns_away_are_reduced_exactly() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("beyond 1e4 rad") && err.trim_end().lines().count() == 1, "{err}");
 }
+
+#[test]
+fn a_file_with_no_line_breaks_is_refused_not_read_whole() {
+    // Endless zeros, and a regular file of one 2 MB line: one line, exit 2, at once.
+    let dir = tempfile::tempdir().unwrap();
+    let long = dir.path().join("long.csv");
+    std::fs::write(&long, "x".repeat(2_000_000)).unwrap();
+    for input in [Path::new("/dev/zero"), long.as_path()] {
+        let out = rotacc()
+            .args(["measure", "--euler", "intrinsic-zyx"])
+            .arg(input)
+            .timeout(std::time::Duration::from_secs(20))
+            .assert()
+            .code(2)
+            .get_output()
+            .clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("a line longer than 65536 bytes") && err.trim_end().lines().count() == 1, "{err}");
+    }
+}

@@ -514,3 +514,27 @@ fn outputs_with_names_of_up_to_255_bytes_are_written_and_replaced() {
         no_temporary(dir.path());
     }
 }
+
+#[test]
+fn an_output_that_is_a_pipe_waits_for_its_reader_then_fails_in_one_line() {
+    // Opened without blocking: with no reader, the run ends in one line once --viewer-timeout
+    // has passed; with one, the summary goes through the pipe.
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for option in ["-o", "--summary"] {
+        let mut args = vec!["-q", "--pixels", "5", "--sigma", "0", "--viewer-timeout", "1", option, s(&fifo)];
+        if option == "--summary" {
+            args.push("--no-file");
+        }
+        let f = run(&args, Duration::from_secs(20));
+        assert!(!f.status.success());
+        assert!(one_line(&f).contains("a pipe with no reader for 1 s"), "{}", f.stderr);
+    }
+    let reader = std::process::Command::new("cat").arg(&fifo).stdout(Stdio::piped()).spawn().unwrap();
+    let f = run(&["-q", "--pixels", "5", "--sigma", "0", "--no-file", "--summary", s(&fifo)], Duration::from_secs(20));
+    assert!(f.status.success(), "{}", f.stderr);
+    let read = reader.wait_with_output().unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&read.stdout).unwrap();
+    assert_eq!(summary["parameters"]["pixels"], 5);
+}

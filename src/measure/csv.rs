@@ -157,6 +157,22 @@ fn cells(line: &str) -> impl Iterator<Item = &str> {
     })
 }
 
+/// The longest line read, bytes: a row of a few dozen numbers takes a few hundred.
+pub const MAX_LINE: u64 = 1 << 16;
+
+/// One line of `reader` appended to `buffer`, at most [`MAX_LINE`] bytes (a file with no line
+/// breaks, such as a device's endless zeros, is refused rather than read whole): its length,
+/// zero at the end; the reason where it cannot be read.
+fn read_bounded<R: BufRead>(reader: &mut R, buffer: &mut String) -> Result<usize, String> {
+    let n = std::io::Read::take(reader.by_ref(), MAX_LINE + 1)
+        .read_line(buffer)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if n as u64 > MAX_LINE {
+        return Err(format!("a line longer than {MAX_LINE} bytes: not a CSV file of samples"));
+    }
+    Ok(n)
+}
+
 impl<R: BufRead> Rows<R> {
     /// Reads the header of `reader` (`file` names it in errors).
     pub fn open(mut reader: R, file: &str) -> Result<Self, InputError> {
@@ -165,7 +181,7 @@ impl<R: BufRead> Rows<R> {
         let at = |line: usize, what: String| InputError { file: file.to_owned(), line, column: None, what };
         loop {
             buffer.clear();
-            let n = reader.read_line(&mut buffer).map_err(|e| at(line, format!("cannot read: {e}")))?;
+            let n = read_bounded(&mut reader, &mut buffer).map_err(|e| at(line + 1, e))?;
             if n == 0 {
                 return Err(at(0, "empty: no header row and no samples".to_owned()));
             }
@@ -201,10 +217,10 @@ impl<R: BufRead> Rows<R> {
     pub fn read_line(&mut self, row: &mut Row) -> Option<Result<(), InputError>> {
         loop {
             row.text.clear();
-            match self.reader.read_line(&mut row.text) {
+            match read_bounded(&mut self.reader, &mut row.text) {
                 Ok(0) => return None,
                 Ok(_) => {}
-                Err(e) => return Some(Err(self.error(self.line + 1, None, format!("cannot read: {e}")))),
+                Err(e) => return Some(Err(self.error(self.line + 1, None, e))),
             }
             self.line += 1;
             if !is_comment(&row.text) {

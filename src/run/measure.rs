@@ -64,9 +64,10 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
     let (summary, per_sample, recording) = plan(args)?;
     // The header first: a bad one is reported before any output is created.
     let layout = crate::measure::layout_of(&input)?;
-    let mut staged_summary = summary.as_ref().map(Staged::create).transpose()?;
-    let mut staged_rows = per_sample.as_ref().map(Staged::create).transpose()?;
-    let mut staged_recording = recording.as_ref().map(Staged::create).transpose()?;
+    let create = |o: &Output| Staged::create(o, staged::READER_WAIT);
+    let mut staged_summary = summary.as_ref().map(create).transpose()?;
+    let mut staged_rows = per_sample.as_ref().map(create).transpose()?;
+    let mut staged_recording = recording.as_ref().map(create).transpose()?;
     let mut log = staged_recording.as_ref().map(|_| crate::record::measure::MeasureLog::default());
     let mut rows = staged_rows.as_ref().map(|f| RowsWriter::new(f, &layout.names)).transpose()?;
     let report = crate::measure::measure(&input, &options, |s: &Sample, r: &SampleResult| {

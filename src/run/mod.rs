@@ -64,9 +64,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     announce(&options, &plan)?;
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().context("cannot start worker threads")?;
-    let mut recording_file = plan.recording.as_ref().map(Staged::create).transpose()?;
-    let mut summary_file = plan.summary.as_ref().map(Staged::create).transpose()?;
-    let mut export_file = plan.export.as_ref().map(Staged::create).transpose()?;
+    let create = |o: &paths::Output| Staged::create(o, options.outputs.viewer_timeout);
+    let mut recording_file = plan.recording.as_ref().map(create).transpose()?;
+    let mut summary_file = plan.summary.as_ref().map(create).transpose()?;
+    let mut export_file = plan.export.as_ref().map(create).transpose()?;
     let recording = open_recording(&options, recording_file.as_ref())?;
     if options.outputs.stdout {
         stdout::watch();

@@ -34,8 +34,9 @@ pub struct Staged {
 }
 
 impl Staged {
-    /// Opens `output` for writing: a new temporary beside a regular file, or the node itself.
-    pub fn create(output: &Output) -> Result<Self> {
+    /// Opens `output` for writing: a new temporary beside a regular file, or the node itself
+    /// (a pipe waits at most `wait` for its reader).
+    pub fn create(output: &Output, wait: std::time::Duration) -> Result<Self> {
         let given = output.given.clone();
         match &output.target {
             Target::Replace { path, existing } => {
@@ -43,11 +44,9 @@ impl Staged {
                     .with_context(|| format!("cannot write {}", given.display()))?;
                 Ok(Staged { given, file, temporary: Some(temporary) })
             }
-            Target::InPlace { path, .. } => {
-                let file = std::fs::OpenOptions::new()
-                    .write(true)
-                    .open(path)
-                    .with_context(|| format!("cannot write {}", given.display()))?;
+            Target::InPlace { path, node } => {
+                let file =
+                    open_in_place(path, node, wait).with_context(|| format!("cannot write {}", given.display()))?;
                 Ok(Staged { given, file, temporary: None })
             }
         }
@@ -169,6 +168,44 @@ fn undo(done: Vec<(PathBuf, Option<NamedTempFile<()>>)>) {
     }
 }
 
+/// Opens the node at `path` for writing in place. A pipe is opened without blocking, retried
+/// until a reader comes for at most `wait` (where opening it plainly would wait for one
+/// forever), then written as usual, blocking.
+fn open_in_place(path: &Path, node: &std::fs::Metadata, wait: std::time::Duration) -> std::io::Result<File> {
+    use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+    if !node.file_type().is_fifo() {
+        return std::fs::OpenOptions::new().write(true).open(path);
+    }
+    let start = std::time::Instant::now();
+    loop {
+        let opened = std::fs::OpenOptions::new().write(true).custom_flags(libc_nonblock()).open(path);
+        match opened {
+            Ok(file) => {
+                let flags = rustix::fs::fcntl_getfl(&file)?;
+                rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
+                return Ok(file);
+            }
+            // No reader yet.
+            Err(e) if e.raw_os_error() == Some(rustix::io::Errno::NXIO.raw_os_error()) => {
+                if start.elapsed() >= wait {
+                    let why = format!("a pipe with no reader for {} s", wait.as_secs_f64());
+                    return Err(std::io::Error::other(why));
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// `O_NONBLOCK`, as `OpenOptionsExt::custom_flags` takes it.
+fn libc_nonblock() -> i32 {
+    rustix::fs::OFlags::NONBLOCK.bits() as i32
+}
+
+/// How long an output that is a pipe may wait for its reader where no `--viewer-timeout` says.
+pub const READER_WAIT: std::time::Duration = std::time::Duration::from_secs(10);
+
 /// The prefix of a temporary beside the file `name`: `.NAME.`, the name cut to at most
 /// [`TEMPORARY_NAME_BYTES`] bytes (on a character's boundary), so that with the random part and
 /// the suffix (16 bytes at most) the temporary's name stays within a file system's 255 bytes.
@@ -191,7 +228,7 @@ mod tests {
 
     fn staged(path: &Path, bytes: &[u8]) -> Staged {
         let output = Output { option: "-o", given: path.into(), target: resolve(path).unwrap() };
-        let mut s = Staged::create(&output).unwrap();
+        let mut s = Staged::create(&output, READER_WAIT).unwrap();
         s.write_all(bytes).unwrap();
         s
     }
