@@ -35,6 +35,10 @@ impl Cli {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprintln!("rotacc: {}", missing_subcommand());
+                return ExitCode::from(2);
+            }
             eprintln!("rotacc: {}", one_line(e));
             ExitCode::from(2)
         })
@@ -68,6 +72,21 @@ impl Cli {
             return Err(clap::Error::raw(ErrorKind::MissingRequiredArgument, message));
         }
         Ok(())
+    }
+}
+
+/// The line for a command given without its subcommand (`rotacc robot`): the subcommands.
+fn missing_subcommand() -> String {
+    use clap::CommandFactory;
+    let cli = Cli::command();
+    let parent =
+        std::env::args().skip(1).find_map(|a| cli.find_subcommand(&a).filter(|c| c.has_subcommands()).cloned());
+    match parent {
+        Some(c) => {
+            let names: Vec<&str> = c.get_subcommands().map(|s| s.get_name()).filter(|n| *n != "help").collect();
+            format!("{} needs a command: {} (rotacc {} --help)", c.get_name(), names.join(" or "), c.get_name())
+        }
+        None => "a command is missing (rotacc --help)".to_owned(),
     }
 }
 

@@ -14,7 +14,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            rotacc::run::end(|| rotacc::run::say(&format!("rotacc: {e:#}")));
+            rotacc::run::end(|| rotacc::run::say(&format!("rotacc: {}", rotacc::run::describe(&e))));
             ExitCode::from(rotacc::run::exit_status(&e))
         }
     }

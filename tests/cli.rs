@@ -743,3 +743,21 @@ fn the_readme_documents_the_export_schema_in_order() {
     let fields: Vec<String> = rotacc::export::fields().iter().map(|f| f.name().clone()).collect();
     assert_eq!(documented, fields, "the README's columns, in order");
 }
+
+#[test]
+fn a_command_without_its_subcommand_and_a_viewer_not_found_get_one_line() {
+    let out = Command::cargo_bin("rotacc").unwrap().arg("robot").assert().code(2).get_output().clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim_end(), "rotacc: robot needs a command: list or show (rotacc robot --help)");
+    // No viewer on PATH: one line, not the SDK's installation advice.
+    let out = Command::cargo_bin("rotacc")
+        .unwrap()
+        .args(["--spawn", "--no-file", "-q", "--pixels", "5", "--sigma", "0"])
+        .env("PATH", "/nonexistent")
+        .assert()
+        .code(1)
+        .get_output()
+        .clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.trim_end().lines().count() == 1 && err.contains("cannot start a Rerun viewer"), "{err}");
+}

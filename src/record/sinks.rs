@@ -23,8 +23,9 @@ pub enum RecordError {
     StdoutClosed,
     #[error("cannot stream the recording to stdout")]
     Stdout(#[source] std::io::Error),
-    #[error("cannot start a Rerun viewer (is `rerun` on PATH?)")]
-    Spawn(#[source] rerun::SpawnError),
+    /// With the first line of the SDK's reason (the rest is installation advice).
+    #[error("cannot start a Rerun viewer (is `rerun` on PATH?): {0}")]
+    Spawn(String),
     #[error("invalid viewer URL {url:?}")]
     ViewerUrl { url: String, source: rerun::external::re_uri::Error },
     #[error("cannot stream to the viewer at {url}: {why}")]
@@ -124,7 +125,8 @@ impl Recording {
         let mut viewers = Vec::new();
         let mut urls = Vec::new();
         if sinks.spawn {
-            let viewer = rerun::spawn(&rerun::SpawnOptions::default()).map_err(RecordError::Spawn)?;
+            let viewer = rerun::spawn(&rerun::SpawnOptions::default())
+                .map_err(|e| RecordError::Spawn(e.to_string().lines().next().unwrap_or_default().trim().to_owned()))?;
             urls.push(format!("rerun+http://127.0.0.1:{}/proxy", viewer.port));
         }
         urls.extend(sinks.connect.map(str::to_owned));

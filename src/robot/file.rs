@@ -147,8 +147,8 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
-/// The key whose value holds byte `offset`, with its table (`legs[2].w0`,
-/// `symmetric.alpha1_deg`), where the line is `key = value`.
+/// The key whose value holds byte `offset`, with its table (`leg 2, w0` for the second
+/// `[[legs]]`, `symmetric.alpha1_deg`), where the line is `key = value`.
 fn key_at(text: &str, offset: usize) -> Option<String> {
     let start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
     let line = text[start..].lines().next()?;
@@ -166,7 +166,7 @@ fn key_at(text: &str, offset: usize) -> Option<String> {
         }
     });
     Some(match table {
-        Some("legs") => format!("legs[{legs}].{key}"),
+        Some("legs") => format!("leg {legs}, {key}"),
         Some(t) => format!("{t}.{key}"),
         None => key.to_owned(),
     })
@@ -213,7 +213,7 @@ fn explicit_legs(legs: &Spanned<Vec<LegToml>>) -> Located<[Leg; 3]> {
     }
     let mut out = [Leg::from_axes(Vector3::x(), Vector3::y(), Vector3::z()); 3];
     for (i, leg) in list.iter().enumerate() {
-        let key = |k: &str| format!("legs[{}].{k}", i + 1);
+        let key = |k: &str| format!("leg {}, {k}", i + 1);
         let vector = |v: &Vec3, k: &str| direction(v, &key(k)).map_err(|w| (v.span(), w));
         let built =
             Leg::from_axes(vector(&leg.u, "u")?, vector(&leg.w0, "w0")?, vector(&leg.v_platform, "v_platform")?);
@@ -233,7 +233,7 @@ fn explicit_legs(legs: &Spanned<Vec<LegToml>>) -> Located<[Leg; 3]> {
                 }
             }
         }
-        check_links(&built).map_err(|w| (leg.w0.span(), format!("legs[{}]: {w}", i + 1)))?;
+        check_links(&built).map_err(|w| (leg.w0.span(), format!("leg {}: {w}", i + 1)))?;
         out[i] = built;
     }
     for (a, b) in [(0, 1), (0, 2), (1, 2)] {

@@ -56,6 +56,21 @@ pub fn exit_status(e: &anyhow::Error) -> u8 {
     if bad_input { 2 } else { 1 }
 }
 
+/// The error and its causes on one line, `error: cause: cause`, a cause left out where the text
+/// before it already ends with it (a library's error that repeats its source's message).
+pub fn describe(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if line.is_empty() {
+            line = text;
+        } else if !line.ends_with(&text) {
+            line = format!("{line}: {text}");
+        }
+    }
+    line
+}
+
 /// `rotacc sweep`: the outputs are checked and staged before anything is computed, and put
 /// in place together once all are complete.
 pub fn sweep(args: &SweepArgs) -> Result<()> {
@@ -324,5 +339,33 @@ pub fn robot(args: &RobotArgs) -> Result<()> {
             let report = RobotReport::new(&crate::input::load_robot(&show.robot)?);
             write_report(&report, show.json, || report.to_text())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_that_repeats_the_message_before_it_is_left_out() {
+        let full = || std::io::Error::from_raw_os_error(28);
+        // A library's error whose text is its source's, under the run's context.
+        #[derive(Debug)]
+        struct Repeats(std::io::Error);
+        impl std::fmt::Display for Repeats {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(f, "{}", self.0)
+            }
+        }
+        impl std::error::Error for Repeats {
+            fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+                Some(&self.0)
+            }
+        }
+        let e = anyhow::Error::new(Repeats(full())).context("cannot write t.parquet");
+        let text = full().to_string();
+        assert_eq!(describe(&e), format!("cannot write t.parquet: {text}"));
+        let plain = anyhow::Error::new(full()).context("cannot write t.json");
+        assert_eq!(describe(&plain), format!("cannot write t.json: {text}"));
     }
 }
