@@ -184,7 +184,11 @@ pub enum RegisterArg {
 
 #[derive(Debug, Args)]
 pub struct MeasureArgs {
-    /// The measurements: CSV with a header row (README, "Measured orientations").
+    /// The measurements: CSV with a header row (README, "Measured orientations"): `pose`
+    /// (optional); the nominal as q1_deg,q2_deg,q3_deg (with --robot), nominal_qw,nominal_qx,
+    /// nominal_qy,nominal_qz, or nominal_phi_deg,nominal_theta_deg,nominal_sigma_deg (with --robot);
+    /// the measured orientation as measured_qw..measured_qz, measured_r11..measured_r33, or
+    /// measured_a,measured_b,measured_c (with --euler).
     #[arg(value_name = "FILE.csv")]
     pub input: PathBuf,
     /// The robot, for nominals given as joints or T&T angles: a preset's name or a robot file.
@@ -199,8 +203,9 @@ pub struct MeasureArgs {
     /// The constant rotations estimated between the robot's frames and the instrument's.
     #[arg(long, value_enum, default_value_t = RegisterArg::None)]
     pub register: RegisterArg,
-    /// The convention of measured_a, measured_b, measured_c: intrinsic-XYZ or extrinsic-XYZ
-    /// with any of the 12 axis sequences (for example intrinsic-zyx, extrinsic-xyz, intrinsic-zxz).
+    /// The convention of measured_a, measured_b, measured_c: `intrinsic-` or `extrinsic-`
+    /// followed by one of the 12 axis sequences (xyz, xzy, yxz, yzx, zxy, zyx, xyx, xzx, yxy,
+    /// yzy, zxz, zyz); for example intrinsic-zyx, extrinsic-xyz, intrinsic-zxz.
     #[arg(long, value_name = "CONVENTION", value_parser = parse_sequence)]
     pub euler: Option<crate::euler::Sequence>,
     /// measured_a, measured_b, measured_c in degrees (the default).
@@ -294,7 +299,8 @@ pub enum MethodArg {
 // range error rather than "unexpected argument".
 #[derive(Clone, Debug, Args)]
 pub struct SweepArgs {
-    /// Torsion slices, whole degrees: START:STEP:STOP (inclusive) or a list A,B,C.
+    /// Torsion slices, whole degrees within +-1000000: START:STEP:STOP (inclusive) or a list
+    /// A,B,C, at most 721 slices.
     #[arg(long, default_value = "0:30:120", value_parser = parse_sigmas, allow_hyphen_values = true)]
     pub sigma: Sigmas,
     /// Radius of the (phi, theta) disc: largest tilt swept, degrees, in (0, 180).
@@ -313,16 +319,16 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Certified)]
     pub method: MethodArg,
     /// The robot: a preset's name (`rotacc robot list`) or a robot file (README, "Describing
-    /// your own robot").
-    /// Given several times, each design is swept and recorded side by side (at most 4).
+    /// your own robot"). Given several times, each design is swept and recorded side by side (at
+    /// most 4). --compare and --mode all are for the Agile Eye alone.
     #[arg(long, value_name = "NAME|FILE", default_value = "agile-eye", action = clap::ArgAction::Append)]
     pub robot: Vec<String>,
-    /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies.
+    /// Relative gap (upper - lower) / lower that `certified` closes at every pixel it certifies,
+    /// in [1e-12, 1].
     #[arg(long, default_value_t = Certified::DEFAULT_TOL, value_parser = parse_tol, allow_hyphen_values = true)]
     pub tol: f64,
-    /// Upper limit on the work `certified` spends per pixel and measure (regions of the
-    /// joint-error box analysed); the default is far above what the default sweeps need up to
-    /// eps = 0.1 deg. Pixels it does not close within --tol are reported singular in the box or
+    /// Most regions of the joint-error box `certified` searches per pixel and measure, 1 to
+    /// 1000000. Pixels it does not close within --tol are reported singular in the box or
     /// unresolved.
     #[arg(long, default_value_t = Certified::DEFAULT_BUDGET, value_parser = clap::value_parser!(u32).range(1..=1_000_000), allow_hyphen_values = true)]
     pub budget: u32,
@@ -334,7 +340,7 @@ pub struct SweepArgs {
     /// the error pair in both, and the single rotation angle (recording entities `compare/...`).
     #[arg(long)]
     pub compare: bool,
-    /// Worker threads (default: all cores).
+    /// Worker threads, 1 to 1024 (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024), allow_hyphen_values = true)]
     pub threads: Option<u16>,
     /// Also write the per-slice statistics as one JSON object to FILE.

@@ -30,12 +30,17 @@ pub fn load_robot(spec: &str) -> Result<Robot, InputError> {
     if !metadata.is_file() {
         return Err(InputError(format!("{spec}: not a regular file (a robot file is a TOML file)")));
     }
-    let mut text = String::new();
+    let mut bytes = Vec::new();
     let file = std::fs::File::open(path).map_err(cannot)?;
-    std::io::Read::read_to_string(&mut std::io::Read::take(file, MAX_ROBOT_FILE + 1), &mut text).map_err(cannot)?;
-    if text.len() as u64 > MAX_ROBOT_FILE {
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_ROBOT_FILE + 1), &mut bytes).map_err(cannot)?;
+    if bytes.len() as u64 > MAX_ROBOT_FILE {
         return Err(InputError(format!("{spec}: larger than {MAX_ROBOT_FILE} bytes, too large for a robot file")));
     }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        InputError(format!("{spec}:{line}: not UTF-8 text (a robot file is TOML, UTF-8)"))
+    })?;
     crate::robot::file::parse(&text, spec).map_err(|e| InputError(e.to_string()))
 }
 

@@ -761,3 +761,28 @@ fn a_command_without_its_subcommand_and_a_viewer_not_found_get_one_line() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.trim_end().lines().count() == 1 && err.contains("cannot start a Rerun viewer"), "{err}");
 }
+
+#[test]
+fn the_help_states_the_ranges_and_the_columns_the_readme_gives() {
+    let help = |args: &[&str]| {
+        let out = Command::cargo_bin("rotacc").unwrap().args(args).assert().success().get_output().stdout.clone();
+        String::from_utf8(out).unwrap().split_whitespace().collect::<Vec<_>>().join(" ")
+    };
+    let sweep = help(&["--help"]);
+    for needle in [
+        "at most 721 slices",
+        "within +-1000000",
+        "in [1e-12, 1]",
+        "per pixel and measure, 1 to 1000000",
+        "Worker threads, 1 to 1024",
+        "--compare and --mode all are for the Agile Eye alone",
+    ] {
+        assert!(sweep.contains(needle), "rotacc --help lacks {needle:?}");
+    }
+    let measure = help(&["measure", "--help"]);
+    for needle in
+        ["q1_deg,q2_deg,q3_deg", "nominal_qw", "nominal_phi_deg", "measured_r11", "measured_a", "xyz, xzy, yxz"]
+    {
+        assert!(measure.contains(needle), "rotacc measure --help lacks {needle:?}");
+    }
+}

@@ -287,6 +287,8 @@ fn bad_robot_files_get_one_line_naming_the_place_and_exit_2() {
         ("unknown key", GOOD.replacen("sigma0_deg", "sigma_zero_deg", 1), "unknown field"),
         ("wrong units", GOOD.replacen("sigma0_deg = 60", "sigma0 = 1.047", 1), "unknown field `sigma0`"),
         ("a vector of two", GOOD.replacen("w0 = [0, 0, 1]", "w0 = [0, 1]", 1), "leg 1, w0: invalid length 2"),
+        ("a key given twice", GOOD.replacen("sigma0_deg = 60", "sigma0_deg = 60\nsigma0_deg = 30", 1), "sigma0_deg: given twice"),
+        ("a top-level key in a table", "[symmetric]\nalpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 50\nplatform_cone_deg = 50\nsigma0_deg = 30\n".to_owned(), "sigma0_deg belongs at the top of the file"),
         ("a vector of four", GOOD.replacen("w0 = [0, 0, 1]", "w0 = [0, 0, 1, 5]", 1), "leg 1, w0: invalid length 4"),
         ("four azimuths", "[symmetric]\nalpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 50\nplatform_cone_deg = 50\nazimuths_deg = [0, 120, 240, 360]\n".to_owned(), "azimuths_deg: invalid length 4"),
         ("a string for a fourth azimuth", "[symmetric]\nalpha1_deg = 90\nalpha2_deg = 90\nbase_cone_deg = 50\nplatform_cone_deg = 50\nazimuths_deg = [0, 120, 240, \"x\"]\n".to_owned(), "azimuths_deg"),
@@ -352,6 +354,11 @@ fn a_robot_file_is_a_small_regular_file() {
         (fifo.display().to_string(), "not a regular file"),
         (large.display().to_string(), "too large for a robot file"),
     ];
+    // Not UTF-8: the line of the first bad byte.
+    let latin1 = dir.path().join("latin1.toml");
+    std::fs::write(&latin1, b"name = \"x\"\n# caf\xe9\n").unwrap();
+    let out = rotacc().args(["robot", "show"]).arg(&latin1).assert().code(2).get_output().clone();
+    assert!(String::from_utf8(out.stderr).unwrap().contains("latin1.toml:2: not UTF-8 text"));
     for (path, needle) in &cases {
         for args in
             [vec!["robot", "show"], vec!["pose", "--tt", "0,0,0", "--robot"], vec!["--no-file", "--stdout", "--robot"]]

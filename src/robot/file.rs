@@ -99,7 +99,12 @@ pub fn parse(text: &str, origin: &str) -> Result<Robot, RobotFileError> {
         let what = e.message().trim().to_owned();
         let what = match e.span().and_then(|s| key_at(text, s.start)) {
             Some(key) => format!("{key}: {what}"),
-            None => what,
+            // The span is the key itself (a key given twice, an unknown one): the key of its line.
+            None => match e.span().and_then(|s| key_at(text, line_end(text, s.start))) {
+                Some(key) if what == "duplicate key" => format!("{key}: given twice"),
+                Some(key) => format!("{key}: {what}{}", top_level_hint(&key, &what)),
+                None => what,
+            },
         };
         at(e.span(), what)
     })?;
@@ -137,6 +142,24 @@ pub fn parse(text: &str, origin: &str) -> Result<Robot, RobotFileError> {
     let robot = Robot { name, source: file.source.clone(), legs, axis_platform: axis, tt_frame, sigma0, fingerprint };
     check_home(&robot).map_err(|w| at(None, w))?;
     Ok(robot)
+}
+
+/// The offset of the end of the line holding byte `offset`.
+fn line_end(text: &str, offset: usize) -> usize {
+    let offset = offset.min(text.len());
+    text[offset..].find('\n').map_or(text.len(), |i| offset + i)
+}
+
+/// Where a key of the file's top level was written inside a table: the hint that it belongs at
+/// the top (`sigma0_deg` under `[symmetric]`).
+fn top_level_hint(key: &str, what: &str) -> String {
+    const TOP: [&str; 5] = ["name", "source", "sigma0_deg", "axis_platform", "tt_x"];
+    match TOP.iter().find(|k| what.starts_with(&format!("unknown field `{k}`"))) {
+        Some(k) if key.contains('.') || key.starts_with("leg ") => {
+            format!(" ({k} belongs at the top of the file, before any [table])")
+        }
+        _ => String::new(),
+    }
 }
 
 /// 1-based line and column (in characters) of byte `offset`.
