@@ -538,3 +538,42 @@ fn an_output_that_is_a_pipe_waits_for_its_reader_then_fails_in_one_line() {
     let summary: serde_json::Value = serde_json::from_slice(&read.stdout).unwrap();
     assert_eq!(summary["parameters"]["pixels"], 5);
 }
+
+/// The peak resident size of `rotacc args` (the kernel's `VmHWM`, read until it exits), bytes.
+fn peak_resident(args: &[&str]) -> u64 {
+    let mut child = rotacc(args).spawn().unwrap();
+    let mut peak = 0;
+    while child.try_wait().unwrap().is_none() {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", child.id())).unwrap_or_default();
+        if let Some(kb) = status.lines().find_map(|l| l.strip_prefix("VmHWM:")) {
+            peak = peak.max(kb.trim().trim_end_matches("kB").trim().parse::<u64>().unwrap_or(0) * 1024);
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(child.wait().unwrap().success());
+    peak
+}
+
+#[test]
+fn peak_memory_does_not_grow_with_the_number_of_slices() {
+    // A slice of 401 x 401 pixels takes some 20 MB as it is computed; 24 of them, each recorded,
+    // exported and summarised as it completes, take no more memory than 2 (within 60 MB).
+    let dir = tempfile::tempdir().unwrap();
+    let summary = dir.path().join("s.json");
+    let run = |sigma: &str| {
+        peak_resident(&[
+            "-q",
+            "--method",
+            "corners",
+            "--pixels",
+            "401",
+            "--sigma",
+            sigma,
+            "--no-file",
+            "--summary",
+            s(&summary),
+        ])
+    };
+    let (two, many) = (run("0,1"), run("0:1:23"));
+    assert!(many < two + 60_000_000, "peak {} MB for 24 slices against {} MB for 2", many >> 20, two >> 20);
+}

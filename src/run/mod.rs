@@ -22,7 +22,7 @@ use crate::record::{self, Contents, Recording, Sinks};
 use crate::robot::report::RobotReport;
 use crate::robot::singularity::slice_singularities;
 use crate::sweep::compare::compare_slice;
-use crate::sweep::designs::compare_designs;
+use crate::sweep::designs::{KeptSlice, compare_designs};
 use crate::sweep::modes::sweep_modes;
 use crate::sweep::worst_pose::worst_pose;
 use crate::sweep::{Maximizer, Slice, SweepParams, sweep_slice};
@@ -196,7 +196,10 @@ fn sweep_designs(
     shared: &SliceShared,
     mut export: Option<&mut ExportTable>,
 ) -> Result<(Vec<SliceSummary>, Vec<DesignSummary>)> {
-    let mut designs: Vec<(Vec<SliceSummary>, Vec<Slice>)> = Vec::new();
+    // Designs side by side keep what their comparison needs of each slice; one design keeps
+    // nothing of a slice once it is recorded, exported and summarised.
+    let keep = robots.len() > 1;
+    let mut designs: Vec<(Vec<SliceSummary>, Vec<KeptSlice>)> = Vec::new();
     for mechanism in &options.designs {
         let params = SweepParams { mechanism: mechanism.clone(), ..options.sweep.clone() };
         let runner = SliceRun { options, params: &params, scope: record::design_scope(robots, mechanism), shared };
@@ -204,11 +207,12 @@ fn sweep_designs(
             .sweep
             .sigmas_deg
             .iter()
-            .map(|&s| runner.run(s, export.as_deref_mut()))
+            .map(|&s| runner.run(s, export.as_deref_mut(), keep))
             .collect::<Result<Vec<_>>>()?;
-        designs.push(run.into_iter().unzip());
+        let (summaries, kept): (Vec<SliceSummary>, Vec<Option<KeptSlice>>) = run.into_iter().unzip();
+        designs.push((summaries, kept.into_iter().flatten().collect()));
     }
-    let slices: Vec<Vec<Slice>> = designs.iter_mut().map(|(_, s)| std::mem::take(s)).collect();
+    let slices: Vec<Vec<KeptSlice>> = designs.iter_mut().map(|(_, s)| std::mem::take(s)).collect();
     let table = if robots.len() > 1 {
         robots
             .iter()
@@ -227,8 +231,14 @@ fn sweep_designs(
 
 impl SliceRun<'_> {
     /// Sweeps the slice `sigma_deg`, records it and exports it with what else was asked for;
-    /// its summary, timed on the sweep alone.
-    fn run(&self, sigma_deg: i64, export: Option<&mut ExportTable>) -> Result<(SliceSummary, Slice)> {
+    /// its summary, timed on the sweep alone, and where `keep`, what the designs' comparison
+    /// needs of it.
+    fn run(
+        &self,
+        sigma_deg: i64,
+        export: Option<&mut ExportTable>,
+        keep: bool,
+    ) -> Result<(SliceSummary, Option<KeptSlice>)> {
         let (o, p) = (self.options, self.params);
         let name = self.scope.as_ref().map_or(String::new(), |_| format!("{}: ", p.mechanism.name()));
         self.shared.progress.message(format!("{name}σ = {sigma_deg}°"));
@@ -268,7 +278,7 @@ impl SliceRun<'_> {
         if let Some(table) = export {
             table.write(&slice, p.mechanism.name())?;
         }
-        Ok((SliceSummary { stats, wall_s, compare, modes }, slice))
+        Ok((SliceSummary { stats, wall_s, compare, modes }, keep.then(|| KeptSlice::of(&slice))))
     }
 
     /// `--compare` on `slice`, recorded if there is a recording; its figures.

@@ -28,15 +28,49 @@ pub struct DesignSlice {
     pub unreachable: usize,
 }
 
+/// What the comparison of designs keeps of a slice: each pixel's outcome and, where valid, its
+/// two maxima (radians), a sixth of the slice's size or less.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KeptSlice {
+    pub sigma_deg: i64,
+    pub pixels: Vec<Kept>,
+}
+
+/// One pixel of a [`KeptSlice`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kept {
+    Outside,
+    Singular,
+    Unreachable,
+    /// `(alpha, beta)`, radians.
+    Valid(f64, f64),
+}
+
+impl KeptSlice {
+    pub fn of(slice: &Slice) -> Self {
+        let pixels = slice
+            .pixels
+            .iter()
+            .map(|p| match p {
+                Pixel::Outside => Kept::Outside,
+                Pixel::Singular => Kept::Singular,
+                Pixel::Unreachable => Kept::Unreachable,
+                Pixel::Valid(m) => Kept::Valid(m.alpha.value, m.beta.value),
+            })
+            .collect();
+        KeptSlice { sigma_deg: slice.sigma_deg, pixels }
+    }
+}
+
 /// The figures of each design (`slices[d][k]`: design `d`, slice `k`, the same slices in the
 /// same order for every design) over each slice's common disc.
-pub fn compare_designs(slices: &[Vec<Slice>]) -> Vec<Vec<DesignSlice>> {
+pub fn compare_designs(slices: &[Vec<KeptSlice>]) -> Vec<Vec<DesignSlice>> {
     let Some(first) = slices.first() else { return Vec::new() };
     (0..first.len())
         .map(|k| {
             let n = first[k].pixels.len();
             let common: Vec<bool> =
-                (0..n).map(|i| slices.iter().all(|d| matches!(d[k].pixels[i], Pixel::Valid(_)))).collect();
+                (0..n).map(|i| slices.iter().all(|d| matches!(d[k].pixels[i], Kept::Valid(..)))).collect();
             slices.iter().map(|d| design_slice(&d[k], &common)).collect::<Vec<_>>()
         })
         .fold(vec![Vec::new(); slices.len()], |mut by_design, per_slice| {
@@ -47,15 +81,15 @@ pub fn compare_designs(slices: &[Vec<Slice>]) -> Vec<Vec<DesignSlice>> {
         })
 }
 
-fn design_slice(slice: &Slice, common: &[bool]) -> DesignSlice {
-    let count = |f: fn(&Pixel) -> bool| slice.pixels.iter().filter(|p| f(p)).count();
-    let figures = |f: fn(&super::PixelMax) -> f64| {
+fn design_slice(slice: &KeptSlice, common: &[bool]) -> DesignSlice {
+    let count = |f: fn(&Kept) -> bool| slice.pixels.iter().filter(|p| f(p)).count();
+    let figures = |f: fn((f64, f64)) -> f64| {
         let values: Vec<f64> = slice
             .pixels
             .iter()
             .zip(common)
-            .filter_map(|(p, &c)| match p {
-                Pixel::Valid(m) if c => Some(f(m).to_degrees()),
+            .filter_map(|(p, &c)| match *p {
+                Kept::Valid(a, b) if c => Some(f((a, b)).to_degrees()),
                 _ => None,
             })
             .collect();
@@ -63,17 +97,17 @@ fn design_slice(slice: &Slice, common: &[bool]) -> DesignSlice {
         let mean = (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64);
         Figures { max, mean }
     };
-    let valid = count(|p| matches!(p, Pixel::Valid(_)));
-    let singular = count(|p| matches!(p, Pixel::Singular));
+    let valid = count(|p| matches!(p, Kept::Valid(..)));
+    let singular = count(|p| matches!(p, Kept::Singular));
     DesignSlice {
         sigma_deg: slice.sigma_deg,
         common_pixels: common.iter().filter(|&&c| c).count(),
-        alpha_max_deg: figures(|m| m.alpha.value),
-        beta_max_deg: figures(|m| m.beta.value),
+        alpha_max_deg: figures(|(alpha, _)| alpha),
+        beta_max_deg: figures(|(_, beta)| beta),
         reachable: valid + singular,
         valid,
         singular,
-        unreachable: count(|p| matches!(p, Pixel::Unreachable)),
+        unreachable: count(|p| matches!(p, Kept::Unreachable)),
     }
 }
 
