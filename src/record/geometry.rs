@@ -170,7 +170,7 @@ pub const PROXIMAL_RADIUS: f64 = 1.0;
 /// Radius of the distal links' arcs (intermediate joint to platform).
 pub const DISTAL_RADIUS: f64 = 0.8;
 
-/// The Agile Eye at joints `q` and platform orientation `r`, as polylines.
+/// A robot at joints `q` and platform orientation `r`, as polylines.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotDrawing {
     /// Actuator axes `u_i`, from the center, length 1.25.
@@ -181,7 +181,7 @@ pub struct RobotDrawing {
     pub distal: [Strip3; 3],
     /// Platform: the triangle `v1 v2 v3` at radius 0.8.
     pub platform: Strip3,
-    /// Camera axis `d = R (1,1,1)/sqrt3`, from the center, length 1.4.
+    /// The axis of symmetry `d = R a`, from the center, length 1.4.
     pub camera: [f32; 3],
 }
 
