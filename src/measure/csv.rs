@@ -271,8 +271,15 @@ impl<R: BufRead> Rows<R> {
                 Role::Ignored => {}
             }
         }
-        if count != width {
-            return Err(self.error(line, None, format!("{count} cells where the header names {width} columns")));
+        if count < width {
+            let missing = &self.layout.names[count];
+            let what = format!("{count} cells where the header names {width} columns: no cell for column {missing}");
+            return Err(self.error(line, None, what));
+        }
+        if count > width {
+            let what =
+                format!("{count} cells where the header names {width} columns: cell {} has no column", width + 1);
+            return Err(self.error(line, None, what));
         }
         if composed {
             // Written in column order above: rebuilt in the set's order where they differ.
@@ -411,7 +418,8 @@ mod tests {
     fn rows_give_their_values_or_name_the_bad_cell() {
         let text = "pose,q1_deg,q2_deg,q3_deg,measured_a,measured_b,measured_c\n\
                     p1, 1, 2, 3, 0.1, 0.2, 0.3\n# between\n\"p2\",1,2,3,0.1,0.2,0.3\n\
-                    p3,1,x,3,0.1,0.2,0.3\np4,1,2,3,0.1,0.2\np5,1,2,3,0.1,NaN,0.3\n,1,2,3,0.1,0.2,0.3\n";
+                    p3,1,x,3,0.1,0.2,0.3\np4,1,2,3,0.1,0.2\np5,1,2,3,0.1,NaN,0.3\n,1,2,3,0.1,0.2,0.3\n\
+                    p6,1,2,3,0.1,0.2,0.3,9\n";
         let mut rows = open(text).unwrap();
         let mut row = Row::default();
         rows.next_row(&mut row).unwrap().unwrap();
@@ -424,9 +432,10 @@ mod tests {
             errors,
             [
                 "m.csv:5: column q2_deg: \"x\" is not a number",
-                "m.csv:6: 6 cells where the header names 7 columns",
+                "m.csv:6: 6 cells where the header names 7 columns: no cell for column measured_c",
                 "m.csv:7: column measured_b: \"NaN\" is not a finite number",
                 "m.csv:8: column pose: empty cell",
+                "m.csv:9: 8 cells where the header names 7 columns: cell 8 has no column",
             ]
         );
     }
