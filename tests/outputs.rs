@@ -577,3 +577,32 @@ fn peak_memory_does_not_grow_with_the_number_of_slices() {
     let (two, many) = (run("0,1"), run("0:1:23"));
     assert!(many < two + 60_000_000, "peak {} MB for 24 slices against {} MB for 2", many >> 20, two >> 20);
 }
+
+#[test]
+fn a_run_that_cannot_fit_in_memory_is_refused_before_it_starts() {
+    // Three designs of 2001 x 2001 pixels on 261 slices keep some 76 GB for their comparison:
+    // refused in one line, exit 2, at once, nothing written.
+    let dir = tempfile::tempdir().unwrap();
+    let summary = dir.path().join("big.json");
+    let f = run(
+        &[
+            "--pixels",
+            "2001",
+            "--sigma",
+            "0:1:260",
+            "--robot",
+            "agile-eye",
+            "--robot",
+            "orbita3d",
+            "--robot",
+            "bai-2009",
+            "--no-file",
+            "--summary",
+            s(&summary),
+        ],
+        Duration::from_secs(20),
+    );
+    assert_eq!(f.status.code(), Some(2), "{}", f.stderr);
+    assert!(one_line(&f).contains("of memory") && one_line(&f).contains("not started"), "{}", f.stderr);
+    assert!(names(dir.path()).is_empty(), "nothing written");
+}

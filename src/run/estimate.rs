@@ -66,7 +66,16 @@ pub struct Estimate {
     pub threads: usize,
     /// The recording's size, bytes.
     pub recording_bytes: f64,
+    /// The memory the run holds at its peak, bytes: a slice being computed (every working
+    /// mode's with `--mode all`), the pixels' angles, and what designs side by side keep of
+    /// every slice for their comparison.
+    pub memory_bytes: f64,
 }
+
+/// Bytes per pixel of the table of the pixels' angles (`sweep::pixel_angles`).
+const ANGLE_BYTES: f64 = 96.0;
+/// What a process holds beside the slices: its code, the recording's buffers, the threads.
+const BASE_BYTES: f64 = 2e8;
 
 impl Estimate {
     /// From the parameters of `o`.
@@ -93,10 +102,18 @@ impl Estimate {
         let maps = MAPS + if o.compare { COMPARE_MAPS } else { 0 } + if o.all_modes { MODE_MAPS } else { 0 };
         let gaps = if matches!(o.method, Method::Certified { .. }) { GAP_BYTES } else { 0.0 };
         let slice_bytes = disc * (4.0 * maps as f64 + gaps) + MASK_BYTES * raster.len() as f64;
+        let pixels = raster.len() as f64;
+        let computed = std::mem::size_of::<crate::sweep::Pixel>() as f64 * pixels * sweeps;
+        let kept = if o.designs.len() > 1 {
+            std::mem::size_of::<crate::sweep::designs::Kept>() as f64 * pixels * slices * o.designs.len() as f64
+        } else {
+            0.0
+        };
         Estimate {
             seconds: disc * slices * (sweeps * per_pixel + compare) / threads as f64,
             threads,
             recording_bytes: STATIC_BYTES + slices * slice_bytes * o.designs.len().max(1) as f64,
+            memory_bytes: BASE_BYTES + computed + ANGLE_BYTES * pixels + kept,
         }
     }
 
@@ -120,6 +137,20 @@ impl Estimate {
         )
     }
 
+    /// Refuses a run whose memory would exceed `available` bytes (the machine's available
+    /// memory), in one line, before it starts.
+    pub fn check_memory(&self, available: f64) -> Result<(), crate::input::InputError> {
+        if self.memory_bytes > available {
+            return Err(crate::input::InputError(format!(
+                "the run would hold about {} of memory (an estimate from the parameters) and {} is available: \
+                 not started (fewer pixels, or fewer slices with designs side by side)",
+                bytes(self.memory_bytes),
+                bytes(available)
+            )));
+        }
+        Ok(())
+    }
+
     /// Refuses a recording in `dir` that would not fit in `free` bytes.
     pub fn check_room(&self, dir: &Path, free: f64) -> Result<(), WouldNotFit> {
         if AT_LEAST * self.recording_bytes > free {
@@ -127,6 +158,13 @@ impl Estimate {
         }
         Ok(())
     }
+}
+
+/// The machine's available memory, bytes (`MemAvailable` of `/proc/meminfo`), where known.
+pub fn available_memory() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb = info.lines().find_map(|l| l.strip_prefix("MemAvailable:"))?;
+    Some(kb.trim().trim_end_matches("kB").trim().parse::<f64>().ok()? * 1024.0)
 }
 
 /// The bytes free for an unprivileged user on the file system of `dir`.
@@ -172,6 +210,15 @@ mod tests {
     fn estimate(args: &str) -> Estimate {
         let cli = Cli::parse_from(format!("rotacc --threads 2 {args}").split_whitespace());
         Estimate::of(&SweepOptions::from_cli_arguments(&cli.sweep).unwrap())
+    }
+
+    #[test]
+    fn a_run_holds_one_slice_at_a_time_unless_designs_keep_theirs() {
+        let one = estimate("--pixels 2001 --sigma 0:1:260");
+        let three = estimate("--pixels 2001 --sigma 0:1:260 --robot agile-eye --robot orbita3d --robot bai-2009");
+        assert!(one.memory_bytes < 2e9, "{one:?}");
+        assert!(three.memory_bytes > 5e10 && three.check_memory(24e9).is_err(), "{three:?}");
+        assert!(estimate("").memory_bytes < 3e8);
     }
 
     #[test]

@@ -122,7 +122,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     viewer_failure.map_or(Ok(()), |e| Err(e.into()))
 }
 
-/// Prints the estimates of a long run, and refuses one whose recording cannot fit on its disk.
+/// Prints the estimates of a long run, and refuses one whose recording cannot fit on its disk
+/// or whose memory cannot fit in the machine's.
 fn announce(options: &SweepOptions, plan: &Plan) -> Result<()> {
     let estimate = Estimate::of(options);
     let file = plan.recording.as_ref().and_then(|o| match &o.target {
@@ -133,6 +134,9 @@ fn announce(options: &SweepOptions, plan: &Plan) -> Result<()> {
         && let Ok(free) = estimate::free_space(dir)
     {
         estimate.check_room(dir, free)?;
+    }
+    if let Some(available) = estimate::available_memory() {
+        estimate.check_memory(available)?;
     }
     if estimate.is_long(file.is_some()) {
         say(&format!("rotacc: {}", estimate.describe(file.is_some())));
