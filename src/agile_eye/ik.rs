@@ -22,12 +22,12 @@ pub const LEG_SINGULAR_SINE: f64 = 1e-12;
 /// # Errors
 /// [`KinematicsError::Singular`] where some `|u_i x v_i| < LEG_SINGULAR_SINE`.
 pub fn inverse_kinematics(r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joints, KinematicsError> {
-    let w = intermediate_axes_closing(&platform_axes(r), &mode.signs())?;
+    let (w, _) = intermediate_axes_closing(&platform_axes(r), &mode.signs())?;
     Ok([0, 1, 2].map(|i| joint_from_intermediate_axis(i, &w[i])))
 }
 
 /// The intermediate axes that close the legs on platform axes `v` in working mode `signs`:
-/// `w_i = eps_i (u_i x v_i) / |u_i x v_i|`.
+/// `w_i = eps_i (u_i x v_i) / |u_i x v_i|`, with the smallest leg sine `min_i |u_i x v_i|`.
 ///
 /// # Errors
 /// [`KinematicsError::Singular`] where some `|u_i x v_i| < LEG_SINGULAR_SINE`.
@@ -35,8 +35,8 @@ pub fn inverse_kinematics(r: &Rotation3<f64>, mode: WorkingMode) -> Result<Joint
 pub fn intermediate_axes_closing(
     v: &[Vector3<f64>; 3],
     signs: &[f64; 3],
-) -> Result<[Vector3<f64>; 3], KinematicsError> {
-    let mut w = [Vector3::zeros(); 3];
+) -> Result<([Vector3<f64>; 3], f64), KinematicsError> {
+    let (mut w, mut least) = ([Vector3::zeros(); 3], f64::INFINITY);
     for i in 0..3 {
         let n = base_axis(i).cross(&v[i]);
         let s = n.norm();
@@ -47,6 +47,7 @@ pub fn intermediate_axes_closing(
             )));
         }
         w[i] = n * (signs[i] / s);
+        least = least.min(s);
     }
-    Ok(w)
+    Ok((w, least))
 }

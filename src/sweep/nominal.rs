@@ -189,9 +189,8 @@ impl Nominal {
         let v0 = platform_axes(r0);
         let d0 = r0 * axis;
         let g = v0.map(|v| d0.cross(&v));
-        let w0 = intermediate_axes_closing(&v0, &signs).map_err(|_| NoNominal::Singular)?;
+        let (w0, leg_product) = intermediate_axes_closing(&v0, &signs).map_err(|_| NoNominal::Singular)?;
         let uw0 = std::array::from_fn(|i| base_axis(i).cross(&w0[i]));
-        let leg_product = (0..3).map(|i| base_axis(i).cross(&v0[i]).norm()).fold(f64::INFINITY, f64::min);
         Ok(Nominal { eps, signs, v0, g, d0, a: [axis.y, axis.z, axis.x], w0, uw0, leg_product, general: None })
     }
 
