@@ -241,3 +241,48 @@ fn the_turned_agile_eye_gets_the_closed_forms_statuses_and_maxima() {
     }
     assert!(differ.is_empty(), "{}", differ.join("\n"));
 }
+
+#[test]
+fn dense_sampling_of_random_designs_never_beats_the_certified_bounds() {
+    // Every certified pixel of coarse slices of random designs: a 4^3 grid and 20 random offsets
+    // of its box, each the branch followed from the nominal (not a sample solved alone, which may
+    // land on another assembly mode), never above the proven bounds; some within 1e-3 of them.
+    let mut rng = common::rng(4096);
+    let (mut checked, mut closest) = (0, f64::INFINITY);
+    for k in 0..4 {
+        let (robot, text) = common::random_design(&mut rng, &format!("design-{k}"));
+        let mechanism = Mechanism::new(robot);
+        let axis = rotacc::rotation_error::SymmetryAxis::new(mechanism.axis_platform()).unwrap();
+        for eps_deg in [0.1f64, 1.0] {
+            let params = params(&mechanism, &[30], 15, eps_deg);
+            let slice = sweep_slice(&params, 30, &Certified::default(), &|_| {});
+            for (index, pixel) in slice.pixels.iter().enumerate() {
+                let Pixel::Valid(m) = pixel else { continue };
+                if !m.is_certified() {
+                    continue;
+                }
+                let r0 = mechanism.orientation_from_tt(slice.tt_at(index).unwrap());
+                let q0 = mechanism.inverse_kinematics(&r0, params.mode).unwrap();
+                let (ua, ub) = (m.alpha.upper.unwrap(), m.beta.upper.unwrap());
+                let grid = (0..64).map(|n| [n % 4, n / 4 % 4, n / 16].map(|j| Grid::offset(params.eps, j, 4)));
+                let random: Vec<[f64; 3]> = (0..20)
+                    .map(|_| [0, 1, 2].map(|_| rand::Rng::random_range(&mut rng, -params.eps..=params.eps)))
+                    .collect();
+                for d in grid.chain(random) {
+                    let r = follow(&mechanism, params.mode, &q0, &r0, &d, 100).unwrap_or_else(|| {
+                        panic!("{text}pixel {index}: a certified box the branch does not cover at {d:?}")
+                    });
+                    let pair = axis.error_pair(&r0, &r);
+                    assert!(
+                        pair.alpha <= ua * (1.0 + 1e-12) && pair.beta <= ub * (1.0 + 1e-12),
+                        "{text}eps {eps_deg} deg, pixel {index}: {pair:?} at {d:?} above ({ua:e}, {ub:e})"
+                    );
+                    closest = closest.min((ua - pair.alpha) / ua).min((ub - pair.beta) / ub);
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 300 && closest < 1e-3, "{checked} pixels checked, closest {closest:e}");
+    assert_eq!(rotacc::sweep::certified::contradictions(), 0, "a sample above a proven bound");
+}
